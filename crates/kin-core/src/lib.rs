@@ -1,0 +1,19 @@
+#![doc = include_str!("../README.md")]
+#![cfg_attr(not(feature = "std"), no_std)]
+#![forbid(unsafe_code)]
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
+
+mod chain;
+mod error;
+mod jacobian;
+mod joint;
+mod kinematics;
+#[cfg(feature = "proptest-support")]
+pub mod strategies;
+
+pub use chain::Chain;
+pub use error::KinError;
+pub use joint::{Joint, JointKind, Limits};
+
+/// The nalgebra version kin-core is built on, re-exported so users name the same types.
+pub use nalgebra;

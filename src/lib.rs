@@ -1,0 +1,11 @@
+#![doc = include_str!("../README.md")]
+#![forbid(unsafe_code)]
+
+/// Chains, forward kinematics and Jacobians: the [`kin_core`] crate.
+pub use kin_core as core;
+/// Inverse kinematics solvers: the [`kin_ik`] crate.
+pub use kin_ik as ik;
+/// Ready-made robots: the [`kin_robots`] crate.
+pub use kin_robots as robots;
+
+pub use kin_core::nalgebra;
