@@ -30,7 +30,12 @@ fn check<const N: usize>(name: &str, robot: Chain<f64, N>) {
         for i in 0..N {
             let e = matrix4(&expected[i]);
             let got = frames[i].to_homogeneous();
-            assert!((got - e).abs().max() < TOL, "{name} sample {k}: frame {} off by {:e}", i + 1, (got - e).abs().max());
+            assert!(
+                (got - e).abs().max() < TOL,
+                "{name} sample {k}: frame {} off by {:e}",
+                i + 1,
+                (got - e).abs().max()
+            );
             assert!((frames_m[i].to_homogeneous() - e).abs().max() < TOL);
         }
         let j = robot.jacobian(&q);

@@ -163,10 +163,8 @@ impl<T: RealField + Copy> Joint<T> {
             UnitQuaternion::from_axis_angle(&Vector3::x_axis(), self.alpha),
         );
         let trans_x: Isometry3<T> = Translation3::new(self.a, T::zero(), T::zero()).into();
-        let rot_z = Isometry3::from_parts(
-            Translation3::identity(),
-            UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta),
-        );
+        let rot_z =
+            Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&Vector3::z_axis(), theta));
         let trans_z: Isometry3<T> = Translation3::new(T::zero(), T::zero(), d).into();
         rot_x * trans_x * rot_z * trans_z
     }

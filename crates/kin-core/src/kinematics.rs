@@ -1,8 +1,7 @@
 //! Forward kinematics: the one-pass product of the chain's link transforms.
 
 use nalgebra::{
-    Isometry3, IsometryMatrix3, Matrix3, Point3, RealField, Rotation3, SVector, Translation3, UnitQuaternion,
-    Vector3,
+    Isometry3, IsometryMatrix3, Matrix3, Point3, RealField, Rotation3, SVector, Translation3, UnitQuaternion, Vector3,
 };
 
 use crate::Chain;

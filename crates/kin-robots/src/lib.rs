@@ -1,9 +1,9 @@
 #![doc = include_str!("../README.md")]
 #![no_std]
 #![forbid(unsafe_code)]
-#![cfg_attr(not(test), deny(clippy::unwrap_used))]
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
-use core::f64::consts::{FRAC_PI_2, PI};
+use core::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 
 use kin_core::{Chain, Joint};
 use nalgebra::{RealField, Translation3};
@@ -150,8 +150,8 @@ pub fn ur5<T: RealField + Copy>() -> Chain<T, 6> {
 pub fn puma560<T: RealField + Copy>() -> Chain<T, 6> {
     const ROWS: [Row; 6] = [
         (0.0, 0.0, 0.0, 0.0, -2.792526803190927, 2.792526803190927),
-        (0.0, -FRAC_PI_2, 0.0, 0.0, -0.7853981633974483, 3.9269908169872414),
-        (0.4318, 0.0, 0.15005, 0.0, -3.9269908169872414, 0.7853981633974483),
+        (0.0, -FRAC_PI_2, 0.0, 0.0, -FRAC_PI_4, 3.9269908169872414),
+        (0.4318, 0.0, 0.15005, 0.0, -3.9269908169872414, FRAC_PI_4),
         (0.0203, -FRAC_PI_2, 0.4318, 0.0, -1.9198621771937625, 2.9670597283903604),
         (0.0, FRAC_PI_2, 0.0, 0.0, -1.7453292519943295, 1.7453292519943295),
         (0.0, -FRAC_PI_2, 0.0, 0.0, -4.642575810304916, 4.642575810304916),
