@@ -1,9 +1,9 @@
 //! The robots every kinematics bench runs on, in f64 and f32.
 
 use criterion::{BenchmarkGroup, measurement::WallTime};
-use std::hint::black_box;
 use kin_core::Chain;
 use nalgebra::{RealField, SVector};
+use std::hint::black_box;
 
 /// Benchmarks `op` on `chain`, cycling through 64 fixed configurations so that branch predictors and
 /// caches see varying input.

@@ -1,1 +1,21 @@
-//! Inverse kinematics (in progress).
+#![doc = include_str!("../README.md")]
+#![forbid(unsafe_code)]
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
+
+mod driver;
+mod error;
+mod linalg;
+mod restarts;
+mod settings;
+mod solution;
+mod solver;
+mod solvers;
+mod target;
+
+pub use error::IkError;
+pub use restarts::Restarts;
+pub use settings::{LimitPolicy, NullSpace, Preferred, Settings};
+pub use solution::{Iteration, Observer, Solution, Trace};
+pub use solver::IkSolver;
+pub use solvers::{DampedLeastSquares, Damping, JacobianTranspose, PseudoInverse};
+pub use target::Target;

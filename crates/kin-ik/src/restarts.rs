@@ -1,0 +1,172 @@
+//! Random restarts around any solver.
+
+use std::time::{Duration, Instant};
+
+use kin_core::{Chain, JointKind, Limits};
+use nalgebra::{RealField, SVector};
+
+use crate::driver::c;
+use crate::{IkError, IkSolver, Iteration, Observer, Settings, Solution, Target};
+
+/// A solver that retries `inner` from random configurations when an attempt does not converge.
+///
+/// The first attempt starts from the caller's seed; each restart starts from a configuration drawn
+/// uniformly within the joint limits (continuous revolute joints in `[-pi, pi]`, unbounded slides within
+/// 1 m of the seed) by a deterministic generator seeded with `seed`, so the same inputs always give the
+/// same answer. Work is bounded by `(1 + restarts) * inner.settings().max_iterations` iterations; an
+/// optional `time_budget` also stops restarting once it has passed (checked between attempts, so it
+/// makes results depend on the machine's speed; leave it `None` for reproducible answers).
+///
+/// Errors other than [`IkError::NotConverged`] (bad input, unreachable targets) are returned at once.
+/// If no attempt converges, `NotConverged` carries the best configuration over all attempts.
+///
+/// ```
+/// use kin_ik::{DampedLeastSquares, IkSolver, Restarts, Target};
+/// use nalgebra::SVector;
+///
+/// let panda = kin_robots::panda::<f64>();
+/// let q = SVector::<f64, 7>::from_column_slice(&[0.3, -0.4, 0.2, -2.0, 0.1, 1.8, 0.5]);
+/// let goal = panda.fk(&q);
+/// let solver = Restarts::new(DampedLeastSquares::default()).with_restarts(50);
+/// let sol = solver.solve(&panda, &Target::Pose(goal), &panda.limit_centres())?;
+/// assert!(sol.position_error <= 1e-6 && panda.within_limits(&sol.q));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Restarts<S> {
+    /// The solver each attempt runs.
+    pub inner: S,
+    /// Attempts after the first (default 20).
+    pub restarts: usize,
+    /// The random generator's seed (default 0).
+    pub seed: u64,
+    /// Stop restarting after this much wall time (default `None`: iteration budgets only).
+    pub time_budget: Option<Duration>,
+}
+
+impl<S> Restarts<S> {
+    /// `inner` with 20 restarts, seed 0 and no time budget.
+    pub fn new(inner: S) -> Self {
+        Restarts { inner, restarts: 20, seed: 0, time_budget: None }
+    }
+
+    /// The same wrapper with `restarts` attempts after the first.
+    pub fn with_restarts(self, restarts: usize) -> Self {
+        Restarts { restarts, ..self }
+    }
+
+    /// The same wrapper with another generator seed.
+    pub fn with_seed(self, seed: u64) -> Self {
+        Restarts { seed, ..self }
+    }
+
+    /// The same wrapper with a wall-time budget.
+    pub fn with_time_budget(self, budget: Duration) -> Self {
+        Restarts { time_budget: Some(budget), ..self }
+    }
+}
+
+/// SplitMix64 (Steele, Lea and Flood, 2014): small, fast, and plenty for drawing seeds.
+#[derive(Debug, Clone)]
+pub(crate) struct SplitMix64(u64);
+
+impl SplitMix64 {
+    pub(crate) fn new(seed: u64) -> Self {
+        SplitMix64(seed)
+    }
+
+    /// A uniform number in `[0, 1)`.
+    pub(crate) fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// A configuration drawn uniformly within `chain`'s limits.
+pub(crate) fn random_configuration<T: RealField + Copy, const N: usize>(
+    chain: &Chain<T, N>,
+    around: &SVector<T, N>,
+    rng: &mut SplitMix64,
+) -> SVector<T, N> {
+    SVector::from_fn(|i, _| {
+        let u = c::<T>(rng.next_f64());
+        let joint = &chain.joints()[i];
+        match (joint.limits(), joint.kind()) {
+            (Limits::Bounded { lower, upper }, _) => (lower + (upper - lower) * u).min(upper),
+            (Limits::Continuous, JointKind::Revolute) => T::pi() * (u * c(2.0) - T::one()),
+            (Limits::Continuous, JointKind::Prismatic) => around[i] + u * c(2.0) - T::one(),
+        }
+    })
+}
+
+/// Tags every iteration with the attempt it belongs to.
+struct Attempt<'a, T, const N: usize> {
+    observer: &'a mut dyn Observer<T, N>,
+    attempt: usize,
+}
+
+impl<T: Copy, const N: usize> Observer<T, N> for Attempt<'_, T, N> {
+    fn iteration(&mut self, iteration: &Iteration<T, N>) {
+        let mut it = *iteration;
+        it.attempt = self.attempt;
+        self.observer.iteration(&it);
+    }
+}
+
+impl<T: RealField + Copy, const N: usize, S: IkSolver<T, N>> IkSolver<T, N> for Restarts<S> {
+    fn solve_observed(
+        &self,
+        chain: &Chain<T, N>,
+        target: &Target<T>,
+        seed: &SVector<T, N>,
+        observer: &mut dyn Observer<T, N>,
+    ) -> Result<Solution<T, N>, IkError<T, N>> {
+        let started = self.time_budget.map(|budget| (Instant::now(), budget));
+        let mut rng = SplitMix64::new(self.seed);
+        let mut best: Option<Solution<T, N>> = None;
+        let mut total = 0;
+        let mut attempts = 0;
+        for attempt in 0..=self.restarts {
+            let start = if attempt == 0 { *seed } else { random_configuration(chain, seed, &mut rng) };
+            attempts = attempt;
+            let mut tagged = Attempt { observer: &mut *observer, attempt };
+            match self.inner.solve_observed(chain, target, &start, &mut tagged) {
+                Ok(mut sol) => {
+                    sol.total_iterations += total;
+                    sol.restarts += attempt;
+                    return Ok(sol);
+                }
+                Err(IkError::NotConverged { best: b }) => {
+                    total += b.total_iterations;
+                    let score = |s: &Solution<T, N>| {
+                        s.position_error * s.position_error + s.orientation_error * s.orientation_error
+                    };
+                    if best.as_ref().is_none_or(|old| score(&b) < score(old)) {
+                        best = Some(b);
+                    }
+                }
+                Err(other) => return Err(other),
+            }
+            if started.is_some_and(|(t0, budget)| t0.elapsed() >= budget) {
+                break;
+            }
+        }
+        match best {
+            Some(mut b) => {
+                b.total_iterations = total;
+                b.restarts = attempts;
+                Err(IkError::NotConverged { best: b })
+            }
+            // Unreachable: the loop runs at least once and every exit without a best returns.
+            None => Err(IkError::InvalidSettings("no attempt was made")),
+        }
+    }
+
+    fn settings(&self) -> &Settings {
+        self.inner.settings()
+    }
+}

@@ -1,0 +1,128 @@
+//! What a solve returns, and what it reports at every iteration.
+
+use nalgebra::{IsometryMatrix3, RealField, SVector};
+
+/// A solved configuration and how it was reached.
+///
+/// Errors are the norms of the target's weighted error rows at `q` (see [`Target`](crate::Target)):
+/// metres for `position_error`, radians for `orientation_error` (0 for position-only targets).
+#[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
+pub struct Solution<T, const N: usize> {
+    /// The joint configuration; within the limits unless the limit policy is
+    /// [`LimitPolicy::Ignore`](crate::LimitPolicy::Ignore).
+    pub q: SVector<T, N>,
+    /// The tool pose at `q`.
+    pub pose: IsometryMatrix3<T>,
+    /// The position error at `q`, metres.
+    pub position_error: T,
+    /// The orientation error at `q`, radians.
+    pub orientation_error: T,
+    /// Steps taken in the attempt that produced `q`.
+    pub iterations: usize,
+    /// Steps taken over all attempts (equal to `iterations` without restarts).
+    pub total_iterations: usize,
+    /// Attempts after the first (0 without restarts).
+    pub restarts: usize,
+}
+
+impl<T: RealField + Copy, const N: usize> PartialEq for Solution<T, N> {
+    fn eq(&self, o: &Self) -> bool {
+        (self.q, self.pose, self.position_error, self.orientation_error)
+            == (o.q, o.pose, o.position_error, o.orientation_error)
+            && (self.iterations, self.total_iterations, self.restarts) == (o.iterations, o.total_iterations, o.restarts)
+    }
+}
+
+/// One iteration of a solve, as an [`Observer`] sees it: the iterate, its errors, and the step taken
+/// from it.
+#[derive(Debug, Clone, Copy)]
+#[non_exhaustive]
+pub struct Iteration<T, const N: usize> {
+    /// The attempt: 0 for the first, k for the k-th restart.
+    pub attempt: usize,
+    /// Steps taken before this iterate in this attempt: 0 is the (clamped) seed.
+    pub index: usize,
+    /// The iterate.
+    pub q: SVector<T, N>,
+    /// The tool pose at `q`.
+    pub pose: IsometryMatrix3<T>,
+    /// The (weighted) position error at `q`, metres.
+    pub position_error: T,
+    /// The (weighted) orientation error at `q`, radians.
+    pub orientation_error: T,
+    /// The step taken from `q` (after limits), or `None` when the attempt ends here.
+    pub step: Option<SVector<T, N>>,
+    /// The damping used for the step (`lambda^2` of damped least squares; 0 for undamped rules).
+    pub damping: T,
+    /// `false` if this iterate was worse than the previous one and the solver stepped back from it
+    /// (Levenberg–Marquardt mode only).
+    pub accepted: bool,
+}
+
+impl<T: RealField + Copy, const N: usize> PartialEq for Iteration<T, N> {
+    fn eq(&self, o: &Self) -> bool {
+        (self.attempt, self.index, self.accepted) == (o.attempt, o.index, o.accepted)
+            && (self.q, self.pose, self.step) == (o.q, o.pose, o.step)
+            && (self.position_error, self.orientation_error, self.damping)
+                == (o.position_error, o.orientation_error, o.damping)
+    }
+}
+
+/// Sees every iteration of a solve, through `dyn IkSolver` too.
+///
+/// Closures `FnMut(&Iteration<T, N>)` are observers; `()` observes nothing.
+///
+/// ```
+/// use kin_ik::{IkSolver, Iteration, PseudoInverse, Target};
+/// use nalgebra::{Point3, Vector4};
+///
+/// let arm = kin_robots::excavator::<f64>();
+/// let mut positions = Vec::new();
+/// let solver = PseudoInverse::default();
+/// let mut watch = |it: &Iteration<f64, 4>| positions.push(it.pose.translation.vector);
+/// let seed = Vector4::new(0.0, -0.8, 0.8, 0.0);
+/// solver.solve_observed(&arm, &Target::Position(Point3::new(-3.0, 0.0, 3.0)), &seed, &mut watch)?;
+/// assert!(positions.len() > 1);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub trait Observer<T, const N: usize> {
+    /// Called once per iterate, in order.
+    fn iteration(&mut self, iteration: &Iteration<T, N>);
+}
+
+impl<T, const N: usize> Observer<T, N> for () {
+    fn iteration(&mut self, _: &Iteration<T, N>) {}
+}
+
+impl<T, const N: usize, F: FnMut(&Iteration<T, N>)> Observer<T, N> for F {
+    fn iteration(&mut self, iteration: &Iteration<T, N>) {
+        self(iteration)
+    }
+}
+
+/// An observer that records every iteration.
+///
+/// ```
+/// use kin_ik::{DampedLeastSquares, IkSolver, Target, Trace};
+/// use nalgebra::{Point3, Vector4};
+///
+/// let arm = kin_robots::excavator::<f64>();
+/// let mut trace = Trace::default();
+/// let seed = Vector4::new(0.0, -0.8, 0.8, 0.0);
+/// let sol = DampedLeastSquares::default()
+///     .solve_observed(&arm, &Target::Position(Point3::new(-3.0, 0.0, 3.0)), &seed, &mut trace)?;
+/// assert_eq!(trace.iterations.len(), sol.total_iterations + 1);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct Trace<T, const N: usize> {
+    /// Every iteration, in order.
+    pub iterations: Vec<Iteration<T, N>>,
+}
+
+impl<T: Copy, const N: usize> Observer<T, N> for Trace<T, N> {
+    fn iteration(&mut self, iteration: &Iteration<T, N>) {
+        self.iterations.push(*iteration);
+    }
+}

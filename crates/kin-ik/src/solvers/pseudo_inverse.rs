@@ -1,0 +1,66 @@
+use nalgebra::{RealField, SMatrix, SVector, Vector6};
+
+use crate::Settings;
+use crate::driver::{StepRule, StepState, c};
+use crate::solver::driven_solver;
+
+/// Newton–Raphson with the Moore–Penrose pseudo-inverse: `dq = step_scale * J^+ e`.
+///
+/// `J^+` is rank-revealing: singular values of `J` below `singular_value_cutoff` are dropped rather than
+/// inverted, so a step at a singularity stays finite (it does not move along lost directions). Computed
+/// as `J^T (J J^T)^+` from the 6x6 symmetric eigen-decomposition of `J J^T`. A full step
+/// (`step_scale = 1`) converges quadratically near a solution and can overshoot far from one; bound it
+/// with `step_scale` or `settings.max_step`.
+///
+/// With [`Target::PositionZeroRotation`](crate::Target::PositionZeroRotation), limits off and a full step,
+/// this is the lab report's method.
+///
+/// ```
+/// use kin_ik::{IkSolver, PseudoInverse, Target};
+/// use nalgebra::{Point3, Vector4};
+///
+/// let arm = kin_robots::excavator::<f64>();
+/// let sol = PseudoInverse::default().solve(
+///     &arm,
+///     &Target::Position(Point3::new(-3.0, 0.0, 3.0)),
+///     &Vector4::new(0.0, -0.8, 0.8, 0.0),
+/// )?;
+/// assert!(sol.position_error <= 1e-6);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PseudoInverse {
+    /// Termination, limits and the null-space term.
+    pub settings: Settings,
+    /// The fraction of the Newton step taken, in `(0, 1]` (default 1: the full step).
+    pub step_scale: f64,
+    /// Singular values of `J` below this are treated as zero (default 1e-6).
+    pub singular_value_cutoff: f64,
+}
+
+impl Default for PseudoInverse {
+    fn default() -> Self {
+        PseudoInverse { settings: Settings::default(), step_scale: 1.0, singular_value_cutoff: 1e-6 }
+    }
+}
+
+impl PseudoInverse {
+    /// The same solver with other settings.
+    pub fn with_settings(self, settings: Settings) -> Self {
+        PseudoInverse { settings, ..self }
+    }
+}
+
+impl StepRule for PseudoInverse {
+    fn step<T: RealField + Copy, const N: usize>(
+        &self,
+        j: &SMatrix<T, 6, N>,
+        e: &Vector6<T>,
+        _cost: T,
+        _state: &mut StepState<T>,
+    ) -> SVector<T, N> {
+        crate::linalg::pinv_step(j, e, c(self.singular_value_cutoff)) * c::<T>(self.step_scale)
+    }
+}
+
+driven_solver!(PseudoInverse);
