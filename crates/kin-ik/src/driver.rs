@@ -219,7 +219,8 @@ pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
         steps += 1;
 
         let candidate = Point::at(chain, target, &w, q);
-        accepted = !(rule.rejects_worse() && !(candidate.cost < base.cost));
+        // A NaN cost never compares less, so it is rejected too.
+        accepted = !rule.rejects_worse() || candidate.cost < base.cost;
         if accepted {
             rule.accepted(&mut state);
             base = candidate;

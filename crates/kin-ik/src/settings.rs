@@ -83,15 +83,11 @@ impl Settings {
         if !positive(self.orientation_tolerance) {
             return Some("orientation_tolerance must be finite and non-negative");
         }
-        if let Some(ns) = self.null_space {
-            if !(ns.gain.is_finite() && ns.gain > 0.0 && ns.gain <= 1.0) {
-                return Some("null_space.gain must be in (0, 1]");
-            }
+        if self.null_space.is_some_and(|ns| !(ns.gain.is_finite() && ns.gain > 0.0 && ns.gain <= 1.0)) {
+            return Some("null_space.gain must be in (0, 1]");
         }
-        if let Some(m) = self.max_step {
-            if !(m.is_finite() && m > 0.0) {
-                return Some("max_step must be finite and positive");
-            }
+        if self.max_step.is_some_and(|m| !(m.is_finite() && m > 0.0)) {
+            return Some("max_step must be finite and positive");
         }
         None
     }
