@@ -9,6 +9,7 @@ use nalgebra::{Point3, Vector3, Vector4};
 fn report_solver() -> PseudoInverse {
     PseudoInverse::default().with_settings(Settings {
         limits: LimitPolicy::Ignore,
+        max_step: None,
         position_tolerance: 1e-5,
         ..Settings::default()
     })

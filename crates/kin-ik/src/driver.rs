@@ -7,6 +7,11 @@ use nalgebra::{IsometryMatrix3, RealField, SMatrix, SVector, Vector6};
 use crate::linalg::null_projector;
 use crate::{IkError, Iteration, LimitPolicy, Observer, Preferred, Settings, Solution, Target};
 
+/// With a null-space term, a step that raises the task error is still kept while the error stays
+/// within this many times the tolerances: the pull's second-order drift is corrected by the next step,
+/// and the attempt only ends once the pull has settled and the task is within its tolerances.
+const NULL_SPACE_SLACK: f64 = 1000.0;
+
 /// The damping a step rule carries from one iteration to the next.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct StepState<T> {
@@ -156,7 +161,7 @@ pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
             Preferred::RangeCentres => chain.limit_centres(),
             Preferred::Seed => q0,
         };
-        (q, c::<T>(ns.gain))
+        (q, c::<T>(ns.gain), c::<T>(ns.tolerance))
     });
     let max_step = settings.max_step.map(c::<T>);
 
@@ -166,9 +171,25 @@ pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
     let mut best = base;
     let mut accepted = true;
     let mut steps = 0;
+    // The fraction of the null-space step taken: halved when a step it dominates is refused.
+    let mut null_scale = T::one();
     loop {
+        let mut jw = base.jacobian;
+        for r in 0..6 {
+            let mut row = jw.row_mut(r);
+            row *= w[r];
+        }
+        // The secondary task's step, (I - J^+ J) gain (q_preferred - q), shortened while the task
+        // refuses it.
+        let null_step = preferred
+            .map(|(preferred, gain, _)| null_projector(&jw, c(1e-9)) * ((preferred - base.q) * (gain * null_scale)));
         let (ep, er) = base.errors();
-        let converged = ep <= tol_p && er <= tol_r;
+        let task_done = ep <= tol_p && er <= tol_r;
+        // With a secondary task, a converged attempt goes on until that task settles too.
+        let settled = match (null_step, preferred) {
+            (Some(step), Some((_, _, tol))) => step.norm() <= tol,
+            _ => true,
+        };
         let mut report = |step: Option<SVector<T, N>>, damping: T| {
             let (position_error, orientation_error) = last.errors();
             observer.iteration(&Iteration {
@@ -183,23 +204,44 @@ pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
                 accepted,
             });
         };
-        if converged {
+        if task_done && (settled || steps >= settings.max_iterations) {
             report(None, state.damping);
             return Ok(base.solution(steps));
         }
         if steps >= settings.max_iterations {
             report(None, state.damping);
-            return Err(IkError::NotConverged { best: best.solution(steps) });
+            let (bp, br) = best.errors();
+            return if bp <= tol_p && br <= tol_r {
+                Ok(best.solution(steps))
+            } else {
+                Err(IkError::NotConverged { best: best.solution(steps) })
+            };
         }
 
-        let mut jw = base.jacobian;
-        for r in 0..6 {
-            let mut row = jw.row_mut(r);
-            row *= w[r];
-        }
         let mut dq = rule.step(&jw, &base.e, base.cost, &mut state);
-        if let Some((preferred, gain)) = preferred {
-            dq += null_projector(&jw, c(1e-9)) * ((preferred - base.q) * gain);
+        if clamp {
+            // Active set: a joint resting on a limit that the step pushes further out is held there,
+            // and the step is solved again for the other joints (a clamped step is not a descent
+            // direction in general; this one is).
+            let mut held = false;
+            for i in 0..N {
+                let pushed_out = match chain.joints()[i].limits() {
+                    Limits::Bounded { lower, upper } => {
+                        (base.q[i] <= lower && dq[i] < T::zero()) || (base.q[i] >= upper && dq[i] > T::zero())
+                    }
+                    Limits::Continuous => false,
+                };
+                if pushed_out {
+                    jw.column_mut(i).fill(T::zero());
+                    held = true;
+                }
+            }
+            if held {
+                dq = rule.step(&jw, &base.e, base.cost, &mut state);
+            }
+        }
+        if let Some(step) = null_step {
+            dq += step;
         }
         if let Some(m) = max_step {
             let n = dq.norm();
@@ -219,13 +261,25 @@ pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
         steps += 1;
 
         let candidate = Point::at(chain, target, &w, q);
-        // A NaN cost never compares less, so it is rejected too.
-        accepted = !rule.rejects_worse() || candidate.cost < base.cost;
+        // A step is kept if it lowers the cost, or, with a secondary task, if it keeps the task within
+        // NULL_SPACE_SLACK times its tolerances (the next step corrects it). A NaN cost never compares less, so it
+        // is refused too.
+        let (cp, cr) = candidate.errors();
+        let slack: T = c(NULL_SPACE_SLACK);
+        let near = null_step.is_some() && cp <= tol_p * slack && cr <= tol_r * slack;
+        accepted = !rule.rejects_worse() || candidate.cost < base.cost || near;
         if accepted {
             rule.accepted(&mut state);
             base = candidate;
+            null_scale = (null_scale * c(2.0)).min(T::one());
         } else {
-            rule.rejected(&mut state);
+            // Shorten the secondary task's step, and damp the task's unless it had converged.
+            if null_step.is_some() {
+                null_scale *= c(0.5);
+            }
+            if !(null_step.is_some() && task_done) {
+                rule.rejected(&mut state);
+            }
         }
         if candidate.cost < best.cost {
             best = candidate;

@@ -23,13 +23,35 @@ pub enum Preferred {
 
 /// A secondary task for redundant chains: each step adds `(I - J^+ J) * gain * (q_preferred - q)`,
 /// which moves the joints toward a preferred configuration without disturbing the tool (to first
-/// order).
+/// order). `J^+` is the pseudo-inverse of the weighted task Jacobian, so unused rows (a position
+/// target's rotation rows, zero weights) are redundancy too.
+///
+/// Once the task has converged, the attempt goes on until this step is shorter than `tolerance` (or
+/// a step is refused for raising the task error, or the iteration budget runs out), so the answer is
+/// the one nearest the preferred configuration that the pull reaches, not just the first within
+/// tolerance.
+///
+/// ```
+/// use kin_ik::{NullSpace, Preferred};
+///
+/// let pull = NullSpace::toward(Preferred::RangeCentres);
+/// assert_eq!((pull.gain, pull.tolerance), (0.1, 1e-4));
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NullSpace {
     /// The configuration pulled toward.
     pub preferred: Preferred,
     /// The fraction of the distance to the preferred configuration asked for at each step, in `(0, 1]`.
     pub gain: f64,
+    /// The length of null-space step (radians or metres) below which the pull has settled.
+    pub tolerance: f64,
+}
+
+impl NullSpace {
+    /// A pull toward `preferred` with gain 0.1 and tolerance 1e-4.
+    pub fn toward(preferred: Preferred) -> Self {
+        NullSpace { preferred, gain: 0.1, tolerance: 1e-4 }
+    }
 }
 
 /// Settings shared by every solver: the driver owns termination, the limit policy and the null-space
@@ -85,6 +107,9 @@ impl Settings {
         }
         if self.null_space.is_some_and(|ns| !(ns.gain.is_finite() && ns.gain > 0.0 && ns.gain <= 1.0)) {
             return Some("null_space.gain must be in (0, 1]");
+        }
+        if self.null_space.is_some_and(|ns| !(ns.tolerance.is_finite() && ns.tolerance > 0.0)) {
+            return Some("null_space.tolerance must be finite and positive");
         }
         if self.max_step.is_some_and(|m| !(m.is_finite() && m > 0.0)) {
             return Some("max_step must be finite and positive");

@@ -20,8 +20,9 @@ pub enum Damping {
     Adaptive {
         /// `mu` at the first step and its floor (Sugihara's 1).
         mu_min: f64,
-        /// The bias added to `lambda^2`, which keeps the step finite at singularities
-        /// (Sugihara's `w_bar_N`, 1e-3 for arms about a metre long).
+        /// The bias added to `lambda^2`, which keeps the step finite at singularities (Sugihara's
+        /// `w_bar_N`; he suggests 1e-3 for arms about a metre long without step rejection; with it,
+        /// the default 1e-6 converges in far fewer iterations near a solution).
         bias: f64,
     },
 }
@@ -58,7 +59,7 @@ pub struct DampedLeastSquares {
 
 impl Default for DampedLeastSquares {
     fn default() -> Self {
-        DampedLeastSquares { settings: Settings::default(), damping: Damping::Adaptive { mu_min: 1.0, bias: 1e-3 } }
+        DampedLeastSquares { settings: Settings::default(), damping: Damping::Adaptive { mu_min: 1.0, bias: 1e-6 } }
     }
 }
 

@@ -9,11 +9,13 @@ use crate::solver::driven_solver;
 /// `J^+` is rank-revealing: singular values of `J` below `singular_value_cutoff` are dropped rather than
 /// inverted, so a step at a singularity stays finite (it does not move along lost directions). Computed
 /// as `J^T (J J^T)^+` from the 6x6 symmetric eigen-decomposition of `J J^T`. A full step
-/// (`step_scale = 1`) converges quadratically near a solution and can overshoot far from one; bound it
-/// with `step_scale` or `settings.max_step`.
+/// (`step_scale = 1`) converges quadratically near a solution and can overshoot far from one, so the
+/// default settings bound every step to a norm of 0.5 (`settings.max_step`, radians and metres; set it
+/// to `None` for the pure Newton step).
 ///
-/// With [`Target::PositionZeroRotation`](crate::Target::PositionZeroRotation), limits off and a full step,
-/// this is the lab report's method.
+/// With [`Target::PositionZeroRotation`](crate::Target::PositionZeroRotation), limits off
+/// ([`LimitPolicy::Ignore`](crate::LimitPolicy::Ignore)) and `max_step: None`, this is the lab report's
+/// method.
 ///
 /// ```
 /// use kin_ik::{IkSolver, PseudoInverse, Target};
@@ -40,7 +42,11 @@ pub struct PseudoInverse {
 
 impl Default for PseudoInverse {
     fn default() -> Self {
-        PseudoInverse { settings: Settings::default(), step_scale: 1.0, singular_value_cutoff: 1e-6 }
+        PseudoInverse {
+            settings: Settings { max_step: Some(0.5), ..Settings::default() },
+            step_scale: 1.0,
+            singular_value_cutoff: 1e-6,
+        }
     }
 }
 
