@@ -127,14 +127,12 @@ fn first_attempt_rates<const N: usize>(
             let (mut solved, mut iterations) = (0, 0);
             for (q, dq) in &cases {
                 let target = target_for(chain, q, pose);
-                let solution = solver.solve(chain, &target, &(q + dq));
-                if let Ok(sol) = solution
-                    .as_ref()
-                    .map_err(|_| ())
-                    .and_then(|s| meets(chain, solver.as_ref(), &target, &s.q).map(|()| s).map_err(|_| ()))
-                {
-                    solved += 1;
-                    iterations += sol.iterations;
+                match solver.solve(chain, &target, &(q + dq)) {
+                    Ok(sol) if meets(chain, solver.as_ref(), &target, &sol.q).is_ok() => {
+                        solved += 1;
+                        iterations += sol.iterations;
+                    }
+                    _ => {}
                 }
             }
             (name, solved as f64 / count as f64, iterations as f64 / solved.max(1) as f64)
