@@ -1,4 +1,5 @@
-//! `Chain::link_frames` on the excavator, UR5 and Panda, f64 and f32: `cargo bench -p kin-bench --bench link_frames`.
+//! `Chain::link_frames` on the excavator, UR5 and Panda, f64 and f32, beside k's `update_transforms`
+//! on the same chains: `cargo bench -p kin-bench --bench link_frames`.
 
 mod common;
 
@@ -6,7 +7,10 @@ use criterion::{Criterion, criterion_group, criterion_main};
 
 fn link_frames(c: &mut Criterion) {
     let mut group = c.benchmark_group("link_frames");
-    for_robots!(&mut group, |chain, q| chain.link_frames(q));
+    for_robots!(&mut group, |chain, q| chain.link_frames(q), |arm, q| {
+        arm.set_joint_positions_unchecked(q);
+        arm.update_transforms()
+    });
     group.finish();
 }
 

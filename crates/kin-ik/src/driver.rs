@@ -4,7 +4,8 @@
 use kin_core::{Chain, JointKind, Limits};
 use nalgebra::{IsometryMatrix3, RealField, SMatrix, SVector, Vector6};
 
-use crate::linalg::null_projector;
+use crate::linalg::{Rows, null_projector};
+use crate::target::Goal;
 use crate::{IkError, Iteration, LimitPolicy, Observer, Preferred, Settings, Solution, Target};
 
 /// With a null-space term, a step that raises the task error is still kept while the error stays
@@ -34,11 +35,13 @@ pub(crate) trait StepRule {
     }
 
     /// The step from the weighted Jacobian `j` and weighted error `e`, whose cost is `cost = |e|^2 / 2`.
+    /// With `rows` = [`Rows::Position`], the rotation rows of `j` and `e` are zero and may be skipped.
     fn step<T: RealField + Copy, const N: usize>(
         &self,
         j: &SMatrix<T, 6, N>,
         e: &Vector6<T>,
         cost: T,
+        rows: Rows,
         state: &mut StepState<T>,
     ) -> SVector<T, N>;
 
@@ -104,27 +107,52 @@ pub(crate) fn project<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, 
     })
 }
 
-/// One evaluated iterate.
+/// One evaluated iterate (its Jacobian is kept apart: only the accepted iterate's is needed).
 #[derive(Clone, Copy)]
 struct Point<T, const N: usize> {
     q: SVector<T, N>,
     pose: IsometryMatrix3<T>,
-    jacobian: SMatrix<T, 6, N>,
     /// The weighted error.
     e: Vector6<T>,
     cost: T,
 }
 
-impl<T: RealField + Copy, const N: usize> Point<T, N> {
-    fn at(chain: &Chain<T, N>, target: &Target<T>, w: &Vector6<T>, q: SVector<T, N>) -> Self {
-        let (pose, jacobian) = chain.fk_and_jacobian(&q);
-        let e = target.error(&pose).component_mul(w);
-        let cost = e.norm_squared() * c(0.5);
-        Point { q, pose, jacobian, e, cost }
-    }
+/// What one solve evaluates at every iterate: the chain, the prepared target and the weights.
+struct Task<'a, T: RealField + Copy, const N: usize> {
+    chain: &'a Chain<T, N>,
+    goal: Goal<T>,
+    w: Vector6<T>,
+    /// Every weight is 1: the weighting can be skipped.
+    unit: bool,
+}
 
+impl<T: RealField + Copy, const N: usize> Task<'_, T, N> {
+    /// The iterate at `q` and its weighted Jacobian.
+    #[inline(always)]
+    fn at(&self, q: SVector<T, N>) -> (Point<T, N>, SMatrix<T, 6, N>) {
+        let (pose, mut jacobian) = self.chain.fk_and_jacobian(&q);
+        let mut e = self.goal.error(&pose);
+        if !self.unit {
+            e.component_mul_assign(&self.w);
+            for r in 0..6 {
+                let mut row = jacobian.row_mut(r);
+                row *= self.w[r];
+            }
+        }
+        let cost = e.norm_squared() * c(0.5);
+        (Point { q, pose, e, cost }, jacobian)
+    }
+}
+
+impl<T: RealField + Copy, const N: usize> Point<T, N> {
     fn errors(&self) -> (T, T) {
         (self.e.fixed_rows::<3>(0).norm(), self.e.fixed_rows::<3>(3).norm())
+    }
+
+    /// Whether both error norms are within the tolerances (compared squared: no square roots).
+    #[inline(always)]
+    fn within(&self, tol_p2: T, tol_r2: T) -> bool {
+        self.e.fixed_rows::<3>(0).norm_squared() <= tol_p2 && self.e.fixed_rows::<3>(3).norm_squared() <= tol_r2
     }
 
     fn solution(&self, iterations: usize) -> Solution<T, N> {
@@ -153,7 +181,10 @@ pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
 ) -> Result<Solution<T, N>, IkError<T, N>> {
     validate(settings, chain, target, seed)?;
     let w = target.weights();
+    let task = Task { chain, goal: Goal::new(target), w, unit: w.iter().all(|x| *x == T::one()) };
+    let rows = if w.fixed_rows::<3>(3).iter().all(|x| *x == T::zero()) { Rows::Position } else { Rows::All };
     let (tol_p, tol_r) = (c::<T>(settings.position_tolerance), c::<T>(settings.orientation_tolerance));
+    let (tol_p2, tol_r2) = (tol_p * tol_p, tol_r * tol_r);
     let clamp = settings.limits == LimitPolicy::Clamp;
     let q0 = if clamp { project(chain, seed) } else { *seed };
     let preferred = settings.null_space.map(|ns| {
@@ -164,33 +195,45 @@ pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
         (q, c::<T>(ns.gain), c::<T>(ns.tolerance))
     });
     let max_step = settings.max_step.map(c::<T>);
+    // Stall detection compares costs (|e|^2 / 2), so the ratio of norms is squared.
+    let stall = settings.stall.map(|st| (st.window, c::<T>(st.ratio * st.ratio)));
 
+    let observing = observer.enabled();
     let mut state = rule.initial_state::<T>();
-    let mut base = Point::at(chain, target, &w, q0);
+    let (mut base, mut base_j) = task.at(q0);
     let mut last = base;
     let mut best = base;
+    let mut checkpoint = base.cost;
     let mut accepted = true;
     let mut steps = 0;
     // The fraction of the null-space step taken: halved when a step it dominates is refused.
     let mut null_scale = T::one();
     loop {
-        let mut jw = base.jacobian;
-        for r in 0..6 {
-            let mut row = jw.row_mut(r);
-            row *= w[r];
-        }
+        let mut jw = base_j;
         // The secondary task's step, (I - J^+ J) gain (q_preferred - q), shortened while the task
         // refuses it.
         let null_step = preferred
             .map(|(preferred, gain, _)| null_projector(&jw, c(1e-9)) * ((preferred - base.q) * (gain * null_scale)));
-        let (ep, er) = base.errors();
-        let task_done = ep <= tol_p && er <= tol_r;
+        let task_done = base.within(tol_p2, tol_r2);
         // With a secondary task, a converged attempt goes on until that task settles too.
         let settled = match (null_step, preferred) {
             (Some(step), Some((_, _, tol))) => step.norm() <= tol,
             _ => true,
         };
+        // An attempt whose best error has not fallen enough over the last window is abandoned.
+        let mut stalled = false;
+        if let Some((window, ratio2)) = stall
+            && steps > 0
+            && steps % window == 0
+            && !task_done
+        {
+            stalled = best.cost > checkpoint * ratio2;
+            checkpoint = best.cost;
+        }
         let mut report = |step: Option<SVector<T, N>>, damping: T| {
+            if !observing {
+                return;
+            }
             let (position_error, orientation_error) = last.errors();
             observer.iteration(&Iteration {
                 attempt: 0,
@@ -208,17 +251,16 @@ pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
             report(None, state.damping);
             return Ok(base.solution(steps));
         }
-        if steps >= settings.max_iterations {
+        if steps >= settings.max_iterations || stalled {
             report(None, state.damping);
-            let (bp, br) = best.errors();
-            return if bp <= tol_p && br <= tol_r {
+            return if best.within(tol_p2, tol_r2) {
                 Ok(best.solution(steps))
             } else {
                 Err(IkError::NotConverged { best: best.solution(steps) })
             };
         }
 
-        let mut dq = rule.step(&jw, &base.e, base.cost, &mut state);
+        let mut dq = rule.step(&jw, &base.e, base.cost, rows, &mut state);
         if clamp {
             // Active set: a joint resting on a limit that the step pushes further out is held there,
             // and the step is solved again for the other joints (a clamped step is not a descent
@@ -237,7 +279,7 @@ pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
                 }
             }
             if held {
-                dq = rule.step(&jw, &base.e, base.cost, &mut state);
+                dq = rule.step(&jw, &base.e, base.cost, rows, &mut state);
             }
         }
         if let Some(step) = null_step {
@@ -260,17 +302,17 @@ pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
         report(Some(q - base.q), state.damping);
         steps += 1;
 
-        let candidate = Point::at(chain, target, &w, q);
+        let (candidate, candidate_j) = task.at(q);
         // A step is kept if it lowers the cost, or, with a secondary task, if it keeps the task within
         // NULL_SPACE_SLACK times its tolerances (the next step corrects it). A NaN cost never compares less, so it
         // is refused too.
-        let (cp, cr) = candidate.errors();
         let slack: T = c(NULL_SPACE_SLACK);
-        let near = null_step.is_some() && cp <= tol_p * slack && cr <= tol_r * slack;
+        let near = null_step.is_some() && candidate.within(tol_p2 * slack * slack, tol_r2 * slack * slack);
         accepted = !rule.rejects_worse() || candidate.cost < base.cost || near;
         if accepted {
             rule.accepted(&mut state);
             base = candidate;
+            base_j = candidate_j;
             null_scale = (null_scale * c(2.0)).min(T::one());
         } else {
             // Shorten the secondary task's step, and damp the task's unless it had converged.

@@ -2,6 +2,7 @@
 #![forbid(unsafe_code)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
+pub mod batch;
 mod driver;
 mod error;
 mod linalg;
@@ -14,7 +15,7 @@ mod target;
 
 pub use error::IkError;
 pub use restarts::Restarts;
-pub use settings::{LimitPolicy, NullSpace, Preferred, Settings};
+pub use settings::{LimitPolicy, NullSpace, Preferred, Settings, Stall};
 pub use solution::{Iteration, Observer, Solution, Trace};
 pub use solver::IkSolver;
 pub use solvers::{DampedLeastSquares, Damping, JacobianTranspose, PseudoInverse};

@@ -115,6 +115,10 @@ impl<T: Copy, const N: usize> Observer<T, N> for Attempt<'_, T, N> {
         it.attempt = self.attempt;
         self.observer.iteration(&it);
     }
+
+    fn enabled(&self) -> bool {
+        self.observer.enabled()
+    }
 }
 
 impl<T: RealField + Copy, const N: usize, S: IkSolver<T, N>> IkSolver<T, N> for Restarts<S> {

@@ -54,11 +54,52 @@ impl NullSpace {
     }
 }
 
+/// Stall detection: an attempt is abandoned when its error stops falling fast, so that a wrapper
+/// such as [`Restarts`](crate::Restarts) spends its iterations on a fresh start instead.
+///
+/// Every `window` steps the attempt compares its best error norm (the weighted `|e|`) with the best
+/// at the previous check; if it has not fallen to `ratio` times that, the attempt ends as if its
+/// iteration budget had run out ([`IkError::NotConverged`](crate::IkError::NotConverged) with the best
+/// iterate, or that iterate if it is within the tolerances). An attempt whose task has converged is
+/// never abandoned (a null-space pull may still be settling).
+///
+/// Newton-type steps cut the error by far more than 4x in 4 steps once they are near a solution, so
+/// the default check (`window` 4, `ratio` 0.25) mostly ends attempts caught in a local minimum or
+/// crawling along a limit. Without restarts it only makes failures cheaper.
+///
+/// ```
+/// use kin_ik::{DampedLeastSquares, IkSolver, Restarts, Settings, Stall, Target};
+///
+/// let panda = kin_robots::panda::<f64>();
+/// let goal = Target::Pose(panda.fk(&panda.limit_centres().add_scalar(0.4)));
+/// let quick = Settings { stall: Some(Stall::default()), ..Settings::default() };
+/// let solver = Restarts::new(DampedLeastSquares::default().with_settings(quick)).with_restarts(100);
+/// let sol = solver.solve(&panda, &goal, &panda.limit_centres().add_scalar(-0.5))?;
+/// assert!(sol.position_error <= 1e-6 && sol.orientation_error <= 1e-6);
+/// assert_eq!(Stall::default(), Stall { window: 4, ratio: 0.25 });
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Stall {
+    /// Steps between two checks, at least 1.
+    pub window: usize,
+    /// The factor, in `(0, 1]`, by which the best error norm must fall over each window.
+    pub ratio: f64,
+}
+
+impl Default for Stall {
+    /// A window of 4 steps and a ratio of 0.25: the error must quarter every 4 steps.
+    fn default() -> Self {
+        Stall { window: 4, ratio: 0.25 }
+    }
+}
+
 /// Settings shared by every solver: the driver owns termination, the limit policy and the null-space
 /// term; a solver adds only its step rule.
 ///
 /// Numbers are `f64` whatever the chain's scalar and are converted when a solve starts. Defaults:
-/// 100 iterations, 1e-6 m and 1e-6 rad, limits clamped, no null-space term, no step clamp.
+/// 100 iterations, 1e-6 m and 1e-6 rad, limits clamped, no null-space term, no step clamp, no stall
+/// detection.
 ///
 /// ```
 /// use kin_ik::{LimitPolicy, Settings};
@@ -80,6 +121,9 @@ pub struct Settings {
     pub null_space: Option<NullSpace>,
     /// Scale every joint step down to at most this norm (radians or metres), if set.
     pub max_step: Option<f64>,
+    /// Abandon an attempt whose error stops falling fast (see [`Stall`]), if set. Worth setting under
+    /// [`Restarts`](crate::Restarts).
+    pub stall: Option<Stall>,
 }
 
 impl Default for Settings {
@@ -91,6 +135,7 @@ impl Default for Settings {
             limits: LimitPolicy::Clamp,
             null_space: None,
             max_step: None,
+            stall: None,
         }
     }
 }
@@ -113,6 +158,12 @@ impl Settings {
         }
         if self.max_step.is_some_and(|m| !(m.is_finite() && m > 0.0)) {
             return Some("max_step must be finite and positive");
+        }
+        if self.stall.is_some_and(|st| st.window == 0) {
+            return Some("stall.window must be at least 1");
+        }
+        if self.stall.is_some_and(|st| !(st.ratio.is_finite() && st.ratio > 0.0 && st.ratio <= 1.0)) {
+            return Some("stall.ratio must be in (0, 1]");
         }
         None
     }

@@ -89,10 +89,28 @@ impl<T: RealField + Copy, const N: usize> PartialEq for Iteration<T, N> {
 pub trait Observer<T, const N: usize> {
     /// Called once per iterate, in order.
     fn iteration(&mut self, iteration: &Iteration<T, N>);
+
+    /// Whether [`Observer::iteration`] does anything. A solver may skip building [`Iteration`]s for
+    /// an observer that answers `false` (and never calls it then). The default is `true`; only `()`
+    /// answers `false`.
+    ///
+    /// ```
+    /// use kin_ik::{Observer, Trace};
+    ///
+    /// assert!(!Observer::<f64, 3>::enabled(&()));
+    /// assert!(Observer::<f64, 3>::enabled(&Trace::<f64, 3>::default()));
+    /// ```
+    fn enabled(&self) -> bool {
+        true
+    }
 }
 
 impl<T, const N: usize> Observer<T, N> for () {
     fn iteration(&mut self, _: &Iteration<T, N>) {}
+
+    fn enabled(&self) -> bool {
+        false
+    }
 }
 
 impl<T, const N: usize, F: FnMut(&Iteration<T, N>)> Observer<T, N> for F {

@@ -1,6 +1,6 @@
 //! What a solve aims at, and the error vector between that and a tool pose.
 
-use nalgebra::{Isometry3, IsometryMatrix3, Point3, RealField, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Isometry3, IsometryMatrix3, Matrix3, Point3, RealField, UnitQuaternion, Vector3, Vector6};
 
 /// The goal of an IK solve, in the chain's world frame.
 ///
@@ -102,17 +102,81 @@ impl<T: RealField + Copy> Target<T> {
     /// assert_eq!(e.as_slice(), &[1.0, 2.0, 3.0, 0.0, 0.0, 0.0]);
     /// ```
     pub fn error(&self, tool: &IsometryMatrix3<T>) -> Vector6<T> {
-        let dp = self.position().coords - tool.translation.vector;
-        let dr = match self {
-            Target::Pose(p) | Target::WeightedPose { pose: p, .. } => rotation_error(&p.rotation, tool),
-            Target::Position(_) | Target::PositionZeroRotation(_) => Vector3::zeros(),
+        Goal::new(self).error(tool)
+    }
+}
+
+/// A target prepared for many error evaluations: its position, and its rotation as a matrix so that
+/// the rotation error needs no quaternion conversion of the tool pose.
+#[derive(Clone, Copy)]
+pub(crate) struct Goal<T: nalgebra::Scalar> {
+    position: Vector3<T>,
+    /// `Some((R_target, q_target))` when the target has an orientation.
+    rotation: Option<(Matrix3<T>, UnitQuaternion<T>)>,
+}
+
+impl<T: RealField + Copy> Goal<T> {
+    pub(crate) fn new(target: &Target<T>) -> Self {
+        let rotation = match target {
+            Target::Pose(p) | Target::WeightedPose { pose: p, .. } => {
+                Some((p.rotation.to_rotation_matrix().into_inner(), p.rotation))
+            }
+            Target::Position(_) | Target::PositionZeroRotation(_) => None,
+        };
+        Goal { position: target.position().coords, rotation }
+    }
+
+    /// The unweighted error `(dp; dr)` from `tool` to the target, world frame.
+    #[inline(always)]
+    pub(crate) fn error(&self, tool: &IsometryMatrix3<T>) -> Vector6<T> {
+        let dp = self.position - tool.translation.vector;
+        let dr = match &self.rotation {
+            Some((m, q)) => rotation_error(m, q, tool),
+            None => Vector3::zeros(),
         };
         Vector6::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z)
     }
 }
 
-/// `log(R_target R_tool^T)` as an axis-angle vector (angle in `[0, pi]`), robust near 0 and pi.
-fn rotation_error<T: RealField + Copy>(target: &UnitQuaternion<T>, tool: &IsometryMatrix3<T>) -> Vector3<T> {
+/// `log(R_target R_tool^T)` as an axis-angle vector (angle in `[0, pi]`).
+///
+/// With `M = R_target R_tool^T`, `(M - M^T) / 2` is `sin(angle)` times the axis (as a skew matrix) and
+/// `(tr M - 1) / 2` is `cos(angle)`: nine dot products of rows and one `atan2`, no conversion of the
+/// tool pose. Past 150 degrees the axis is better conditioned from quaternions, which take over.
+#[inline(always)]
+fn rotation_error<T: RealField + Copy>(
+    target: &Matrix3<T>,
+    target_q: &UnitQuaternion<T>,
+    tool: &IsometryMatrix3<T>,
+) -> Vector3<T> {
+    let r = tool.rotation.matrix();
+    // M_ij = row i of R_target . row j of R_tool.
+    let m = |i: usize, j: usize| target[(i, 0)] * r[(j, 0)] + target[(i, 1)] * r[(j, 1)] + target[(i, 2)] * r[(j, 2)];
+    let half: T = nalgebra::convert(0.5);
+    let cos = (m(0, 0) + m(1, 1) + m(2, 2) - T::one()) * half;
+    if cos < nalgebra::convert(-0.866) {
+        return rotation_error_quaternion(target_q, tool);
+    }
+    let v = Vector3::new(m(2, 1) - m(1, 2), m(0, 2) - m(2, 0), m(1, 0) - m(0, 1)) * half;
+    let sin = v.norm();
+    if sin <= T::default_epsilon() {
+        // angle / sin(angle) ~ 1 + angle^2 / 6: v is the axis-angle vector to within rounding.
+        return v;
+    }
+    if sin < nalgebra::convert(0.05) && cos > T::zero() {
+        // Near convergence: angle / sin(angle) = asin(s) / s = 1 + s^2/6 + 3s^4/40 + 5s^6/112 +
+        // 35s^8/1152 + ..., whose next term is below 2e-15 relative here; no atan2.
+        let s2 = sin * sin;
+        let c = |x: f64| nalgebra::convert::<f64, T>(x);
+        let scale =
+            T::one() + s2 * (c(1.0 / 6.0) + s2 * (c(3.0 / 40.0) + s2 * (c(5.0 / 112.0) + s2 * c(35.0 / 1152.0))));
+        return v * scale;
+    }
+    v * (sin.atan2(cos) / sin)
+}
+
+/// `log(R_target R_tool^T)` through quaternions, robust up to and at pi.
+fn rotation_error_quaternion<T: RealField + Copy>(target: &UnitQuaternion<T>, tool: &IsometryMatrix3<T>) -> Vector3<T> {
     let current = UnitQuaternion::from_rotation_matrix(&tool.rotation);
     let q = target * current.inverse();
     // Take the short way round: w >= 0.
@@ -124,4 +188,32 @@ fn rotation_error<T: RealField + Copy>(target: &UnitQuaternion<T>, tool: &Isomet
     }
     let angle = s.atan2(w) * nalgebra::convert::<f64, T>(2.0);
     v * (angle / s)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Isometry3, Rotation3};
+
+    #[test]
+    fn both_rotation_errors_agree_over_the_whole_range() {
+        let mut rng = crate::restarts::SplitMix64::new(3);
+        for k in 0..2000 {
+            let axis = Vector3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5);
+            let angle = std::f64::consts::PI * (k as f64 / 2000.0).powf(0.3);
+            let tool = IsometryMatrix3::from_parts(
+                nalgebra::Translation3::identity(),
+                Rotation3::from_euler_angles(rng.next_f64(), rng.next_f64(), rng.next_f64()),
+            );
+            let turn = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(axis), angle);
+            let target = turn * UnitQuaternion::from_rotation_matrix(&tool.rotation);
+            let goal = Goal::new(&Target::Pose(Isometry3::from_parts(nalgebra::Translation3::identity(), target)));
+            let fast = goal.error(&tool).fixed_rows::<3>(3).into_owned();
+            let slow = rotation_error_quaternion(&target, &tool);
+            assert!((fast - slow).norm() < 1e-12, "angle {angle}: {fast} vs {slow}");
+            if angle < 3.0 {
+                assert!((fast - turn.scaled_axis()).norm() < 1e-12);
+            }
+        }
+    }
 }

@@ -18,7 +18,9 @@ pub enum Damping {
     /// fades as the error does. A step that does not lower the cost is taken back and `mu` multiplied
     /// by 10; an accepted step divides `mu` by 10, down to `mu_min`.
     Adaptive {
-        /// `mu` at the first step and its floor (Sugihara's 1).
+        /// `mu` at the first step and its floor (Sugihara's 1). Under [`Restarts`](crate::Restarts)
+        /// with [`Stall`](crate::Stall) detection, 0.1 (longer steps far from a solution) needs
+        /// fewer iterations on the benchmark workload (`docs/benchmarks.md`).
         mu_min: f64,
         /// The bias added to `lambda^2`, which keeps the step finite at singularities (Sugihara's
         /// `w_bar_N`; he suggests 1e-3 for arms about a metre long without step rejection; with it,
@@ -88,6 +90,7 @@ impl StepRule for DampedLeastSquares {
         j: &SMatrix<T, 6, N>,
         e: &Vector6<T>,
         cost: T,
+        rows: crate::linalg::Rows,
         state: &mut StepState<T>,
     ) -> SVector<T, N> {
         let lambda2 = match self.damping {
@@ -96,7 +99,7 @@ impl StepRule for DampedLeastSquares {
         };
         state.damping = lambda2;
         // Only a zero damping at a singular J fails to factorise; then no step is the honest answer.
-        crate::linalg::dls_step(j, e, lambda2).unwrap_or_else(SVector::zeros)
+        crate::linalg::dls_step(j, e, lambda2, rows).unwrap_or_else(SVector::zeros)
     }
 
     fn accepted<T: RealField + Copy>(&self, state: &mut StepState<T>) {

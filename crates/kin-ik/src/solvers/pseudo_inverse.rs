@@ -63,6 +63,7 @@ impl StepRule for PseudoInverse {
         j: &SMatrix<T, 6, N>,
         e: &Vector6<T>,
         _cost: T,
+        _rows: crate::linalg::Rows,
         _state: &mut StepState<T>,
     ) -> SVector<T, N> {
         crate::linalg::pinv_step(j, e, c(self.singular_value_cutoff)) * c::<T>(self.step_scale)

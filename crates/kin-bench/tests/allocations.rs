@@ -1,0 +1,117 @@
+//! The hot paths never touch the heap: a counting global allocator sees zero allocations in `fk`,
+//! `link_frames`, `jacobian`, `fk_and_jacobian` and in full solves without a trace, for every solver
+//! and for `Restarts`.
+//!
+//! A `#[global_allocator]` needs `unsafe impl GlobalAlloc`. The workspace forbids unsafe code, and
+//! `forbid` cannot be lifted inside a crate, so kin-bench sets its lints itself with
+//! `unsafe_code = "deny"` and this one test file allows it. The allocator only counts and forwards to
+//! the system allocator.
+
+#![allow(unsafe_code)]
+
+use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
+
+use kin_core::Chain;
+use kin_ik::{DampedLeastSquares, IkSolver, JacobianTranspose, PseudoInverse, Restarts, Target};
+use nalgebra::{Point3, SVector};
+
+struct Counting;
+
+thread_local! {
+    /// Allocations made by this thread (each test thread counts its own).
+    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
+}
+
+// SAFETY: every call is forwarded unchanged to `System`, which upholds the `GlobalAlloc` contract;
+// the counter is a const-initialised thread-local `Cell`, whose access never allocates.
+unsafe impl GlobalAlloc for Counting {
+    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        // SAFETY: forwarded with the caller's layout.
+        unsafe { System.alloc(layout) }
+    }
+
+    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
+        // SAFETY: `ptr` came from `System.alloc` with this layout.
+        unsafe { System.dealloc(ptr, layout) }
+    }
+
+    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
+        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
+        // SAFETY: forwarded unchanged.
+        unsafe { System.realloc(ptr, layout, new_size) }
+    }
+}
+
+#[global_allocator]
+static GLOBAL: Counting = Counting;
+
+/// The number of allocations `f` makes on this thread.
+fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
+    let before = ALLOCATIONS.with(Cell::get);
+    let r = std::hint::black_box(f());
+    (ALLOCATIONS.with(Cell::get) - before, r)
+}
+
+fn kinematics<const N: usize>(name: &str, chain: &Chain<f64, N>) {
+    for q in kin_bench::configurations(chain, 8) {
+        assert_eq!(allocations(|| chain.fk(&q)).0, 0, "{name} fk");
+        assert_eq!(allocations(|| chain.fk_matrix(&q)).0, 0, "{name} fk_matrix");
+        assert_eq!(allocations(|| chain.link_frames(&q)).0, 0, "{name} link_frames");
+        assert_eq!(allocations(|| chain.jacobian(&q)).0, 0, "{name} jacobian");
+        assert_eq!(allocations(|| chain.fk_and_jacobian(&q)).0, 0, "{name} fk_and_jacobian");
+    }
+}
+
+fn solves<const N: usize>(name: &str, chain: &Chain<f64, N>, full_pose: bool) {
+    let dls = DampedLeastSquares::default();
+    let pi = PseudoInverse::default();
+    let solvers: Vec<(&str, Box<dyn IkSolver<f64, N>>)> = vec![
+        ("PseudoInverse", Box::new(pi)),
+        ("DampedLeastSquares", Box::new(dls)),
+        ("JacobianTranspose", Box::new(JacobianTranspose::default())),
+        ("Restarts<DLS>", Box::new(Restarts::new(dls).with_restarts(5))),
+        (
+            "Restarts<DLS> with stall detection",
+            Box::new(Restarts::new(dls.with_settings(kin_bench::solvers::with_stall(dls.settings)))),
+        ),
+        ("Restarts<PseudoInverse>", Box::new(Restarts::new(pi).with_restarts(5))),
+    ];
+    let qs = kin_bench::configurations(chain, 16);
+    for (label, solver) in &solvers {
+        let mut converged = 0;
+        for (k, q) in qs.iter().enumerate() {
+            let pose = chain.fk(q);
+            let target =
+                if full_pose { Target::Pose(pose) } else { Target::Position(Point3::from(pose.translation.vector)) };
+            // Seeds near and far, so that solves converge, fail and restart.
+            let seed: SVector<f64, N> = qs[(k + 5) % qs.len()];
+            let (n, result) = allocations(|| solver.solve(chain, &target, &seed).ok());
+            assert_eq!(n, 0, "{name} {label}: {n} allocations");
+            converged += usize::from(result.is_some());
+        }
+        assert!(converged > 0, "{name} {label}: nothing converged, so little was exercised");
+    }
+}
+
+#[test]
+fn kinematics_never_allocate() {
+    kinematics("excavator", &kin_robots::excavator::<f64>());
+    kinematics("ur5", &kin_robots::ur5::<f64>());
+    kinematics("panda", &kin_robots::panda::<f64>());
+    kinematics("synthetic 16", &kin_bench::synthetic::chain::<f64, 16>());
+}
+
+#[test]
+fn solves_without_a_trace_never_allocate() {
+    solves("excavator", &kin_robots::excavator::<f64>(), false);
+    solves("ur5", &kin_robots::ur5::<f64>(), true);
+    solves("panda", &kin_robots::panda::<f64>(), true);
+}
+
+#[test]
+fn the_counter_sees_allocations() {
+    let (n, v) = allocations(|| vec![1u8; 100]);
+    assert!(n >= 1 && v.len() == 100);
+}
