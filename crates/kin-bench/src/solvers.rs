@@ -17,8 +17,9 @@ pub fn dls_for_restarts() -> DampedLeastSquares {
 }
 
 /// kin's configurations, labelled: each solver alone from the seed with its defaults, then
-/// DampedLeastSquares ([`dls_for_restarts`]) and PseudoInverse (stall detection added) under
-/// [`Restarts`] with `restarts` restarts. `tolerances` (metres, radians) replace the default 1e-6 in every configuration when
+/// DampedLeastSquares ([`dls_for_restarts`]) and PseudoInverse (its defaults, no stall detection: its
+/// step bound of 0.5 keeps it from quartering a large error in 4 steps) under [`Restarts`] with
+/// `restarts` restarts. `tolerances` (metres, radians) replace the default 1e-6 in every configuration when
 /// given (f32 chains cannot resolve 1e-6 reliably).
 ///
 /// ```
@@ -51,8 +52,8 @@ pub fn kin_solvers<T: RealField + Copy, const N: usize>(
             ),
         ),
         (
-            "kin PseudoInverse (stall) + Restarts",
-            Box::new(Restarts::new(pi.with_settings(with_stall(pi.settings))).with_restarts(restarts)),
+            "kin PseudoInverse + Restarts",
+            Box::new(Restarts::new(pi).with_restarts(restarts)),
         ),
     ]
 }
