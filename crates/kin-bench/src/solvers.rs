@@ -51,9 +51,6 @@ pub fn kin_solvers<T: RealField + Copy, const N: usize>(
                     .with_restarts(restarts),
             ),
         ),
-        (
-            "kin PseudoInverse + Restarts",
-            Box::new(Restarts::new(pi).with_restarts(restarts)),
-        ),
+        ("kin PseudoInverse + Restarts", Box::new(Restarts::new(pi).with_restarts(restarts))),
     ]
 }

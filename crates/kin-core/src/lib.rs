@@ -10,7 +10,6 @@ mod joint;
 mod kinematics;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
-mod trig;
 
 pub use chain::Chain;
 pub use error::KinError;
