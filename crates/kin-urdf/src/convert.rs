@@ -1,0 +1,357 @@
+//! The exact conversion of a URDF path into a modified-DH table.
+//!
+//! At `q = 0` every movable joint's axis is a line in the base link's frame. DH frame `i` has its z axis
+//! along axis `i` (in the URDF's direction, so the joint value keeps its sign), its x axis along the
+//! common normal from axis `i` to axis `i + 1`, and its origin where that normal leaves axis `i`. Each
+//! row `(a_{i-1}, alpha_{i-1}, theta_i, d_i)` is then read off `inv(F_{i-1}) F_i`. Both the chain and the
+//! URDF turn each joint about (slide along) the same line in space at `q = 0`, so their products of
+//! motions agree for every `q` (the product-of-exponentials view of a serial chain).
+
+use kin_core::{Chain, Joint, JointKind, Limits};
+use nalgebra::{Isometry3, Matrix3, RealField, Rotation3, Translation3, UnitQuaternion, Vector3};
+
+use crate::{UrdfError, UrdfPath};
+
+/// Tolerances of the conversion.
+///
+/// Modified DH needs the common normal of consecutive joint axes. For axes at a small angle `s` whose
+/// offset is `w`, that normal lies about `|w| / s` away, so exact parameters become huge and `f64` loses
+/// about `1e-16 |w| / s` in the chain's FK; treating the axes as parallel instead drops a tilt of `s`,
+/// an error of about `s` times the chain's reach. [`ConvertOptions::parallel_tolerance`] picks between
+/// the two. The default, `1e-9`, treats as parallel the axes of files that print angles such as
+/// `pi/2` to 12 digits (their axes disagree by about `1e-12`), and converts exactly axes that differ by
+/// `1e-7` or more (for example `1.5708` printed for `pi/2`, a tilt of `3.7e-6`). Axes between `1e-9` and
+/// about `1e-7` apart cannot be represented within `1e-10` by any modified-DH table in `f64`.
+///
+/// ```
+/// let o = kin_urdf::ConvertOptions::default();
+/// assert_eq!(o.parallel_tolerance, 1e-9);
+/// assert_eq!(o.distance_tolerance, 1e-12);
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ConvertOptions {
+    /// Consecutive axes whose directions' cross product is shorter than this (the sine of the angle
+    /// between them) are parallel (or anti-parallel). Also the tolerance on the base link's x axis being
+    /// perpendicular to the first axis, when the base link's frame is used as frame {0}.
+    pub parallel_tolerance: f64,
+    /// Parallel axes closer than this (metres) are coincident, and the first axis must pass this close
+    /// to the base link's x axis for the base link's frame to serve as frame {0}.
+    pub distance_tolerance: f64,
+}
+
+impl Default for ConvertOptions {
+    fn default() -> Self {
+        ConvertOptions { parallel_tolerance: 1e-9, distance_tolerance: 1e-12 }
+    }
+}
+
+/// Where a URDF link sits on the converted chain: its pose is `base * A_1(q_1) ... A_k(q_k) * offset`,
+/// with `k` = [`LinkOffset::frame`] (0 for links above the first movable joint).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LinkOffset {
+    /// The URDF link's name.
+    pub link: String,
+    /// The DH frame the link is rigidly attached to: `k` movable joints lie between it and the base.
+    pub frame: usize,
+    /// The link's pose in DH frame `k`.
+    pub offset: Isometry3<f64>,
+}
+
+/// A modified-DH table converted from a URDF path, with its joint names: a chain whose size is known
+/// at run time.
+///
+/// `joints[i]` is row `i + 1` of the table, `base` is the pose of DH frame {0} in the base link's frame
+/// and `tool` the tip link's pose in DH frame {N}. The chain's FK,
+/// `base * A_1(q_1) ... A_N(q_N) * tool`, is the tip link's pose in the base link's frame for the URDF's
+/// own `q` (its zero, its sign, its limits).
+///
+/// The DH frames are not the URDF's link frames: a DH frame has its z axis along its joint's axis and
+/// its x axis along a common normal, wherever the URDF put its links. [`DhTable::links`] tells where
+/// each URDF link on the path sits relative to the DH frames.
+///
+/// ```
+/// let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/urdf/panda.urdf"))?;
+/// let table = kin_urdf::Urdf::parse(&xml)?.path("panda_link0", "panda_link8")?.table()?;
+/// assert_eq!(table.names[0], "panda_joint1");
+/// // Franka's published table: d_1 = 0.333, and the flange 0.107 along z_7.
+/// assert!((table.joints[0].d() - 0.333).abs() < 1e-15);
+/// assert!((table.tool.translation.vector.z - 0.107).abs() < 1e-15);
+/// let chain = table.to_chain::<f64, 7>()?;
+/// # let _ = chain;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct DhTable {
+    /// The base link of the path.
+    pub base_link: String,
+    /// The tip link of the path.
+    pub tip_link: String,
+    /// The movable joints' names, in chain order.
+    pub names: Vec<String>,
+    /// The rows, in chain order, with the URDF's limits.
+    pub joints: Vec<Joint<f64>>,
+    /// DH frame {0} in the base link's frame.
+    pub base: Isometry3<f64>,
+    /// The tip link in DH frame {N}.
+    pub tool: Isometry3<f64>,
+    /// Every link on the path, base and tip included, with the DH frame it is attached to.
+    pub links: Vec<LinkOffset>,
+}
+
+/// An orthonormal frame: x and z axes (y = z × x) and origin.
+#[derive(Debug, Clone, Copy)]
+struct Frame {
+    x: Vector3<f64>,
+    z: Vector3<f64>,
+    o: Vector3<f64>,
+}
+
+impl Frame {
+    fn identity() -> Self {
+        Frame { x: Vector3::x(), z: Vector3::z(), o: Vector3::zeros() }
+    }
+
+    fn isometry(&self) -> Isometry3<f64> {
+        let y = self.z.cross(&self.x);
+        let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[self.x, y, self.z]));
+        Isometry3::from_parts(Translation3::from(self.o), UnitQuaternion::from_rotation_matrix(&rot))
+    }
+}
+
+/// The closest points of the lines `p1 + t z1` and `p2 + u z2` (unit directions, not parallel):
+/// `(t, u)`.
+fn closest_params(p1: &Vector3<f64>, z1: &Vector3<f64>, p2: &Vector3<f64>, z2: &Vector3<f64>) -> (f64, f64) {
+    let c = z1.cross(z2);
+    let s2 = c.norm_squared();
+    let w = p2 - p1;
+    (w.cross(z2).dot(&c) / s2, w.cross(z1).dot(&c) / s2)
+}
+
+/// `v` made perpendicular to the unit `z` and normalised; falls back to the base x, then y axis.
+fn perpendicular(v: &Vector3<f64>, z: &Vector3<f64>) -> Vector3<f64> {
+    for candidate in [*v, Vector3::x(), Vector3::y()] {
+        let p = candidate - z * candidate.dot(z);
+        if p.norm() > 1e-6 {
+            return p.normalize();
+        }
+    }
+    // Unreachable for a unit z: x and y cannot both be (nearly) parallel to it.
+    Vector3::x()
+}
+
+/// One row `(a, alpha, theta, d)` of `inv(prev) * next`, which is `RotX(alpha) TransX(a) RotZ(theta)
+/// TransZ(d)` when `next.z` is perpendicular to `prev.x` and `next.o` lies on the line of `prev.x`.
+fn row(prev: &Frame, next: &Frame) -> (f64, f64, f64, f64) {
+    let y = prev.z.cross(&prev.x);
+    let local = |v: &Vector3<f64>| Vector3::new(prev.x.dot(v), y.dot(v), prev.z.dot(v));
+    let z = local(&next.z);
+    let x = local(&next.x);
+    let p = local(&(next.o - prev.o));
+    let alpha = (-z.y).atan2(z.z);
+    let (sa, ca) = alpha.sin_cos();
+    let theta = (x.y * ca + x.z * sa).atan2(x.x);
+    let d = -p.y * sa + p.z * ca;
+    (p.x, alpha, theta, d)
+}
+
+impl UrdfPath {
+    /// The path converted to a modified-DH table with the default [`ConvertOptions`].
+    ///
+    /// # Errors
+    /// None at present for a validated path; the `Result` leaves room for checks of the conversion.
+    pub fn table(&self) -> Result<DhTable, UrdfError> {
+        self.table_with(&ConvertOptions::default())
+    }
+
+    /// The path converted to a modified-DH table.
+    ///
+    /// # Errors
+    /// As [`UrdfPath::table`].
+    ///
+    /// ```
+    /// let xml = r#"<robot name="r"><link name="a"/><link name="b"/>
+    ///   <joint name="j" type="prismatic"><parent link="a"/><child link="b"/>
+    ///     <origin xyz="1 0 0"/><axis xyz="0 -1 0"/>
+    ///     <limit lower="0" upper="0.5" effort="1" velocity="1"/></joint></robot>"#;
+    /// let path = kin_urdf::Urdf::parse(xml)?.path("a", "b")?;
+    /// let strict = kin_urdf::ConvertOptions { parallel_tolerance: 1e-12, distance_tolerance: 1e-14 };
+    /// let table = path.table_with(&strict)?;
+    /// assert_eq!(table.joints[0].kind(), kin_core::JointKind::Prismatic);
+    /// # Ok::<(), kin_urdf::UrdfError>(())
+    /// ```
+    pub fn table_with(&self, options: &ConvertOptions) -> Result<DhTable, UrdfError> {
+        let ptol = options.parallel_tolerance;
+        let dtol = options.distance_tolerance;
+
+        // Poses at q = 0: the joint frames of the movable joints (their axes as lines) and the links.
+        let mut pose = Isometry3::identity();
+        let mut lines: Vec<(Vector3<f64>, Vector3<f64>)> = Vec::new();
+        let mut kinds = Vec::new();
+        let mut names = Vec::new();
+        let mut limits: Vec<Limits<f64>> = Vec::new();
+        // (link, number of movable joints above it, pose at zero)
+        let mut link_poses = vec![(self.base.clone(), 0usize, pose)];
+        for s in &self.steps {
+            pose *= s.origin;
+            if let crate::model::Motion::Moving { kind, axis, limits: l } = s.motion {
+                lines.push((pose.translation.vector, pose.rotation * axis.into_inner()));
+                kinds.push(kind);
+                names.push(s.joint.clone());
+                limits.push(l);
+            }
+            link_poses.push((s.child.clone(), lines.len(), pose));
+        }
+        let tip = pose;
+        let n = lines.len();
+
+        // Frame {0}: the base link's own frame when its x axis is a common normal of its z axis and the
+        // first joint axis (then the chain's base is the identity); otherwise DH frame 1 itself.
+        let mut frame0: Option<Frame> = None;
+        // Where the previous normal meets the current axis (d_i = 0 there).
+        let mut foot = Vector3::zeros();
+        let mut prev_x: Option<Vector3<f64>> = None;
+        if let Some((p1, z1)) = lines.first() {
+            let n0 = Vector3::x().cross(z1);
+            let compatible = Vector3::x().dot(z1).abs() <= ptol && p1.dot(&n0.normalize()).abs() <= dtol;
+            if compatible {
+                let (_, u) = closest_params(&Vector3::zeros(), &Vector3::x(), p1, z1);
+                foot = p1 + z1 * u;
+                frame0 = Some(Frame::identity());
+                prev_x = Some(Vector3::x());
+            } else {
+                foot = p1 - z1 * p1.dot(z1);
+            }
+        }
+
+        let mut frames: Vec<Frame> = Vec::with_capacity(n);
+        for i in 0..n {
+            let (p, z) = lines[i];
+            let Some(&(p2, z2)) = lines.get(i + 1) else {
+                // The last frame: origin where the previous normal meets the axis, x kept.
+                let x = perpendicular(&prev_x.unwrap_or_else(Vector3::x), &z);
+                frames.push(Frame { x, z, o: foot });
+                break;
+            };
+            let c = z.cross(&z2);
+            let s = c.norm();
+            let (origin, mut x, a, next_foot);
+            if s > ptol {
+                // Skew or intersecting: the common normal is unique.
+                let (t, u) = closest_params(&p, &z, &p2, &z2);
+                origin = p + z * t;
+                let far = p2 + z2 * u;
+                x = c / s;
+                a = (far - origin).dot(&x);
+                next_foot = far;
+            } else {
+                // Parallel or anti-parallel: any normal will do; take the one through `foot` (d_i = 0).
+                origin = foot;
+                let v = p2 - origin;
+                let v_perp = v - z * v.dot(&z);
+                let dist = v_perp.norm();
+                if dist > dtol {
+                    x = v_perp / dist;
+                    a = dist;
+                } else {
+                    x = perpendicular(&prev_x.unwrap_or_else(Vector3::x), &z);
+                    a = v_perp.dot(&x);
+                }
+                let reach = origin + x * a;
+                next_foot = p2 + z2 * (reach - p2).dot(&z2);
+            }
+            // Of the two directions of the normal, keep the one closer to the previous x axis (small
+            // theta offsets); without one, or when both are as close, the one with a >= 0.
+            let flip = match prev_x {
+                Some(px) if x.dot(&px).abs() > 1e-9 => x.dot(&px) < 0.0,
+                _ => a < 0.0,
+            };
+            if flip {
+                x = -x;
+            }
+            frames.push(Frame { x, z, o: origin });
+            prev_x = Some(x);
+            foot = next_foot;
+        }
+
+        let first = frame0.or_else(|| frames.first().copied()).unwrap_or_else(Frame::identity);
+        let mut joints = Vec::with_capacity(n);
+        let mut prev = first;
+        for (i, f) in frames.iter().enumerate() {
+            let (a, alpha, theta, d) = row(&prev, f);
+            let joint = match kinds[i] {
+                JointKind::Revolute => Joint::revolute(a, alpha, d, theta),
+                JointKind::Prismatic => Joint::prismatic(a, alpha, theta, d),
+            };
+            joints.push(joint.with_range(limits[i]));
+            prev = *f;
+        }
+        let base = first.isometry();
+        let last = frames.last().map_or(base, Frame::isometry);
+        let tool = last.inv_mul(&tip);
+        let links = link_poses
+            .into_iter()
+            .map(|(link, k, pose)| {
+                let frame = if k == 0 { base } else { frames[k - 1].isometry() };
+                LinkOffset { link, frame: k, offset: frame.inv_mul(&pose) }
+            })
+            .collect();
+        Ok(DhTable { base_link: self.base.clone(), tip_link: self.tip.clone(), names, joints, base, tool, links })
+    }
+
+    /// The path converted to a chain of `N` joints in the scalar type `T` (default options).
+    ///
+    /// # Errors
+    /// [`UrdfError::JointCount`] if `N` is not [`UrdfPath::dof`]; [`UrdfError::Chain`] if a parameter is
+    /// not finite in `T`.
+    pub fn chain<T: RealField + Copy, const N: usize>(&self) -> Result<Chain<T, N>, UrdfError> {
+        self.table()?.to_chain()
+    }
+}
+
+impl DhTable {
+    /// The number of joints.
+    pub fn dof(&self) -> usize {
+        self.joints.len()
+    }
+
+    /// The table as a chain of `N` joints in the scalar type `T` (the geometry is computed in `f64` and
+    /// converted with [`nalgebra::convert`]).
+    ///
+    /// # Errors
+    /// [`UrdfError::JointCount`] if `N` is not the table's length; [`UrdfError::Chain`] if a parameter,
+    /// limit, base or tool is not finite in `T`.
+    ///
+    /// ```
+    /// let xml = r#"<robot name="r"><link name="a"/><link name="b"/>
+    ///   <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>"#;
+    /// let table = kin_urdf::Urdf::parse(xml)?.path("a", "b")?.table()?;
+    /// let chain32 = table.to_chain::<f32, 1>()?;
+    /// assert_eq!(chain32.dof(), 1);
+    /// assert!(table.to_chain::<f64, 2>().is_err());
+    /// # Ok::<(), kin_urdf::UrdfError>(())
+    /// ```
+    pub fn to_chain<T: RealField + Copy, const N: usize>(&self) -> Result<Chain<T, N>, UrdfError> {
+        if self.joints.len() != N {
+            return Err(UrdfError::JointCount {
+                base: self.base_link.clone(),
+                tip: self.tip_link.clone(),
+                expected: N,
+                found: self.joints.len(),
+            });
+        }
+        let c = nalgebra::convert::<f64, T>;
+        let joints: [Joint<T>; N] = core::array::from_fn(|i| {
+            let j = &self.joints[i];
+            let row = match j.kind() {
+                JointKind::Revolute => Joint::revolute(c(j.a()), c(j.alpha()), c(j.d()), c(j.theta())),
+                JointKind::Prismatic => Joint::prismatic(c(j.a()), c(j.alpha()), c(j.theta()), c(j.d())),
+            };
+            row.with_range(match j.limits() {
+                Limits::Continuous => Limits::Continuous,
+                Limits::Bounded { lower, upper } => Limits::Bounded { lower: c(lower), upper: c(upper) },
+            })
+        });
+        let iso = nalgebra::convert::<Isometry3<f64>, Isometry3<T>>;
+        Ok(Chain::new(joints)?.try_with_base(iso(self.base))?.try_with_tool(iso(self.tool))?)
+    }
+}

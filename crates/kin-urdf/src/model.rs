@@ -1,0 +1,349 @@
+//! The parsed URDF and the serial path between two of its links.
+
+use kin_core::{JointKind, Limits};
+use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
+
+use crate::UrdfError;
+
+/// What a URDF joint's value does, as kept for a joint on a path.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum Motion {
+    /// A fixed joint: only its origin counts.
+    Fixed,
+    /// A revolute or continuous joint (radians) or a prismatic joint (metres), about or along `axis`
+    /// (unit length, in the joint frame).
+    Moving { kind: JointKind, axis: Unit<Vector3<f64>>, limits: Limits<f64> },
+}
+
+/// One joint of the file, as read.
+#[derive(Debug, Clone)]
+struct RawJoint {
+    name: String,
+    kind: urdf_rs::JointType,
+    parent: String,
+    child: String,
+    xyz: [f64; 3],
+    rpy: [f64; 3],
+    axis: [f64; 3],
+    lower: f64,
+    upper: f64,
+    mimic: Option<String>,
+}
+
+/// A parsed URDF robot description: its links and joints, ready to extract serial paths from.
+///
+/// Parsing checks only that the text is a well-formed `<robot>`; the joints of a path are validated
+/// when the path is taken ([`Urdf::path`]), so a bad element off the path does not stop a good one.
+///
+/// ```
+/// let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/urdf/panda.urdf"))?;
+/// let urdf = kin_urdf::Urdf::parse(&xml)?;
+/// assert_eq!(urdf.name(), "panda");
+/// assert!(urdf.link_names().any(|l| l == "panda_hand_tcp"));
+/// let path = urdf.path("panda_link0", "panda_hand_tcp")?;
+/// assert_eq!(path.dof(), 7);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Urdf {
+    name: String,
+    links: Vec<String>,
+    joints: Vec<RawJoint>,
+}
+
+/// One step of a path: a joint (fixed or movable) and the link it leads to.
+#[derive(Debug, Clone)]
+pub(crate) struct Step {
+    pub joint: String,
+    pub child: String,
+    /// The joint frame in the parent link's frame (the URDF `<origin>`).
+    pub origin: Isometry3<f64>,
+    pub motion: Motion,
+}
+
+/// The serial path from a base link down to a tip link of a [`Urdf`], with every joint on it
+/// validated.
+///
+/// The path is what a chain is made of: joints elsewhere in the tree (fingers, sensors, other limbs)
+/// are ignored, fixed joints on it only carry their origins, and revolute, continuous and prismatic
+/// joints are its movable joints, numbered in order from the base (their values make `q`).
+///
+/// # Contents
+/// - Size and names: [`UrdfPath::dof`], [`UrdfPath::joint_names`], [`UrdfPath::link_names`].
+/// - The URDF's own kinematics: [`UrdfPath::link_poses`], [`UrdfPath::tip_pose`].
+/// - Conversion: [`UrdfPath::table`], [`UrdfPath::table_with`], [`UrdfPath::chain`].
+///
+/// ```
+/// let xml = r#"<robot name="r">
+///   <link name="base"/><link name="l1"/><link name="tip"/><link name="side"/>
+///   <joint name="j1" type="continuous"><parent link="base"/><child link="l1"/>
+///     <origin xyz="0 0 0.5"/><axis xyz="0 0 1"/></joint>
+///   <joint name="flange" type="fixed"><parent link="l1"/><child link="tip"/>
+///     <origin xyz="0.2 0 0"/></joint>
+///   <joint name="sensor" type="fixed"><parent link="l1"/><child link="side"/></joint>
+/// </robot>"#;
+/// let urdf = kin_urdf::Urdf::parse(xml)?;
+/// let path = urdf.path("base", "tip")?;
+/// assert_eq!(path.dof(), 1);
+/// assert_eq!(path.joint_names(), vec!["j1"]);
+/// assert_eq!(path.link_names(), vec!["base", "l1", "tip"]);
+/// let tip = path.tip_pose(&[std::f64::consts::FRAC_PI_2])?;
+/// assert!((tip.translation.vector - nalgebra::Vector3::new(0.0, 0.2, 0.5)).norm() < 1e-15);
+/// # Ok::<(), kin_urdf::UrdfError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct UrdfPath {
+    pub(crate) base: String,
+    pub(crate) tip: String,
+    pub(crate) steps: Vec<Step>,
+}
+
+fn kind_name(kind: &urdf_rs::JointType) -> &'static str {
+    match kind {
+        urdf_rs::JointType::Revolute => "revolute",
+        urdf_rs::JointType::Continuous => "continuous",
+        urdf_rs::JointType::Prismatic => "prismatic",
+        urdf_rs::JointType::Fixed => "fixed",
+        urdf_rs::JointType::Floating => "floating",
+        urdf_rs::JointType::Planar => "planar",
+        urdf_rs::JointType::Spherical => "spherical",
+    }
+}
+
+/// `R = Rz(yaw) Ry(pitch) Rx(roll)`: URDF's fixed-axis roll, pitch, yaw.
+pub(crate) fn rpy_rotation(rpy: [f64; 3]) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_euler_angles(rpy[0], rpy[1], rpy[2])
+}
+
+impl Urdf {
+    /// Parses a URDF document.
+    ///
+    /// # Errors
+    /// [`UrdfError::Xml`] if the text is not well-formed XML or not a `<robot>` description that the
+    /// `urdf-rs` parser accepts.
+    pub fn parse(xml: &str) -> Result<Self, UrdfError> {
+        let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::Xml { message: e.to_string() })?;
+        let links = robot.links.iter().map(|l| l.name.clone()).collect();
+        let joints = robot
+            .joints
+            .into_iter()
+            .map(|j| RawJoint {
+                name: j.name,
+                kind: j.joint_type,
+                parent: j.parent.link,
+                child: j.child.link,
+                xyz: j.origin.xyz.0,
+                rpy: j.origin.rpy.0,
+                axis: j.axis.xyz.0,
+                lower: j.limit.lower,
+                upper: j.limit.upper,
+                mimic: j.mimic.map(|m| m.joint),
+            })
+            .collect();
+        Ok(Urdf { name: robot.name, links, joints })
+    }
+
+    /// The robot's name (the `name` attribute of `<robot>`).
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// The names of every `<link>`, in file order.
+    pub fn link_names(&self) -> impl Iterator<Item = &str> {
+        self.links.iter().map(String::as_str)
+    }
+
+    /// The serial path from `base` down to `tip`.
+    ///
+    /// # Errors
+    /// [`UrdfError::UnknownLink`] if either link is not declared, [`UrdfError::TipNotBelowBase`] if `tip`
+    /// does not descend from `base`, [`UrdfError::MultipleParents`] or [`UrdfError::KinematicLoop`] if the
+    /// joints above `tip` do not form a tree, and for a joint on the path:
+    /// [`UrdfError::UnsupportedJoint`] (floating, planar, spherical), [`UrdfError::MimicJoint`],
+    /// [`UrdfError::NonFinite`], [`UrdfError::ZeroAxis`], [`UrdfError::InvertedLimits`].
+    ///
+    /// `base == tip` is a valid path without joints.
+    pub fn path(&self, base: &str, tip: &str) -> Result<UrdfPath, UrdfError> {
+        for link in [base, tip] {
+            if !self.links.iter().any(|l| l == link) {
+                return Err(UrdfError::UnknownLink { link: link.to_owned() });
+            }
+        }
+        // Walk up from the tip, one parent joint at a time.
+        let mut up: Vec<&RawJoint> = Vec::new();
+        let mut current = tip;
+        let mut visited = vec![tip];
+        while current != base {
+            let mut parents = self.joints.iter().filter(|j| j.child == current);
+            let Some(joint) = parents.next() else {
+                return Err(UrdfError::TipNotBelowBase { base: base.to_owned(), tip: tip.to_owned() });
+            };
+            if let Some(second) = parents.next() {
+                return Err(UrdfError::MultipleParents {
+                    link: current.to_owned(),
+                    first: joint.name.clone(),
+                    second: second.name.clone(),
+                });
+            }
+            up.push(joint);
+            current = &joint.parent;
+            if visited.contains(&current) {
+                return Err(UrdfError::KinematicLoop { link: current.to_owned() });
+            }
+            visited.push(current);
+        }
+        let steps = up.into_iter().rev().map(step).collect::<Result<Vec<_>, _>>()?;
+        Ok(UrdfPath { base: base.to_owned(), tip: tip.to_owned(), steps })
+    }
+}
+
+/// Validates one joint of a path and keeps what the kinematics need.
+fn step(j: &RawJoint) -> Result<Step, UrdfError> {
+    let non_finite = |field| UrdfError::NonFinite { joint: j.name.clone(), field };
+    if !j.xyz.iter().all(|x| x.is_finite()) {
+        return Err(non_finite("origin xyz"));
+    }
+    if !j.rpy.iter().all(|x| x.is_finite()) {
+        return Err(non_finite("origin rpy"));
+    }
+    let origin = Isometry3::from_parts(Translation3::new(j.xyz[0], j.xyz[1], j.xyz[2]), rpy_rotation(j.rpy));
+    let kind = match j.kind {
+        urdf_rs::JointType::Fixed => None,
+        urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => Some(JointKind::Revolute),
+        urdf_rs::JointType::Prismatic => Some(JointKind::Prismatic),
+        ref other @ (urdf_rs::JointType::Floating | urdf_rs::JointType::Planar | urdf_rs::JointType::Spherical) => {
+            return Err(UrdfError::UnsupportedJoint { joint: j.name.clone(), kind: kind_name(other) });
+        }
+    };
+    let motion = match kind {
+        None => Motion::Fixed,
+        Some(kind) => {
+            if let Some(mimics) = &j.mimic {
+                return Err(UrdfError::MimicJoint { joint: j.name.clone(), mimics: mimics.clone() });
+            }
+            let axis = Vector3::from(j.axis);
+            if !axis.iter().all(|x| x.is_finite()) {
+                return Err(non_finite("axis"));
+            }
+            let axis = Unit::try_new(axis, 0.0).ok_or_else(|| UrdfError::ZeroAxis { joint: j.name.clone() })?;
+            let limits = if j.kind == urdf_rs::JointType::Continuous {
+                Limits::Continuous
+            } else {
+                limits(j)?
+            };
+            Motion::Moving { kind, axis, limits }
+        }
+    };
+    Ok(Step { joint: j.name.clone(), child: j.child.clone(), origin, motion })
+}
+
+/// A revolute or prismatic joint's limits: infinite bounds mean no limit (as URDF 1.2 defines an
+/// omitted bound), NaN is an error.
+fn limits(j: &RawJoint) -> Result<Limits<f64>, UrdfError> {
+    if j.lower.is_nan() {
+        return Err(UrdfError::NonFinite { joint: j.name.clone(), field: "limit lower" });
+    }
+    if j.upper.is_nan() {
+        return Err(UrdfError::NonFinite { joint: j.name.clone(), field: "limit upper" });
+    }
+    if j.lower > j.upper {
+        return Err(UrdfError::InvertedLimits { joint: j.name.clone(), lower: j.lower, upper: j.upper });
+    }
+    if j.lower.is_finite() && j.upper.is_finite() {
+        Ok(Limits::Bounded { lower: j.lower, upper: j.upper })
+    } else {
+        Ok(Limits::Continuous)
+    }
+}
+
+impl UrdfPath {
+    /// The base link's name.
+    pub fn base_link(&self) -> &str {
+        &self.base
+    }
+
+    /// The tip link's name.
+    pub fn tip_link(&self) -> &str {
+        &self.tip
+    }
+
+    /// The number of movable (revolute, continuous and prismatic) joints on the path: the `N` of its
+    /// chain.
+    pub fn dof(&self) -> usize {
+        self.steps.iter().filter(|s| matches!(s.motion, Motion::Moving { .. })).count()
+    }
+
+    /// The movable joints' names, in chain order (the order of `q`).
+    pub fn joint_names(&self) -> Vec<&str> {
+        self.moving().map(|(s, ..)| s.joint.as_str()).collect()
+    }
+
+    /// The movable joints' kinds, in chain order (continuous joints are revolute).
+    pub fn joint_kinds(&self) -> Vec<JointKind> {
+        self.moving().map(|(_, kind, ..)| kind).collect()
+    }
+
+    /// The movable joints' limits, in chain order: [`Limits::Continuous`] for continuous joints and
+    /// for bounds that are infinite.
+    pub fn limits(&self) -> Vec<Limits<f64>> {
+        self.moving().map(|(.., limits)| limits).collect()
+    }
+
+    /// The links on the path, from the base to the tip.
+    pub fn link_names(&self) -> Vec<&str> {
+        core::iter::once(self.base.as_str()).chain(self.steps.iter().map(|s| s.child.as_str())).collect()
+    }
+
+    pub(crate) fn moving(&self) -> impl Iterator<Item = (&Step, JointKind, Unit<Vector3<f64>>, Limits<f64>)> {
+        self.steps.iter().filter_map(|s| match s.motion {
+            Motion::Fixed => None,
+            Motion::Moving { kind, axis, limits } => Some((s, kind, axis, limits)),
+        })
+    }
+
+    /// The pose of every link on the path (as in [`UrdfPath::link_names`]) in the base link's frame,
+    /// computed the URDF's way: the product of each joint's origin and its motion.
+    ///
+    /// This is the reference the converted chain is tested against, and the way to get the URDF's own
+    /// link frames, which are in general not the chain's DH frames.
+    ///
+    /// # Errors
+    /// [`UrdfError::JointCount`] if `q.len()` is not [`UrdfPath::dof`].
+    pub fn link_poses(&self, q: &[f64]) -> Result<Vec<(&str, Isometry3<f64>)>, UrdfError> {
+        if q.len() != self.dof() {
+            return Err(UrdfError::JointCount {
+                base: self.base.clone(),
+                tip: self.tip.clone(),
+                expected: q.len(),
+                found: self.dof(),
+            });
+        }
+        let mut pose = Isometry3::identity();
+        let mut out = Vec::with_capacity(self.steps.len() + 1);
+        out.push((self.base.as_str(), pose));
+        let mut values = q.iter();
+        for s in &self.steps {
+            pose *= s.origin;
+            if let Motion::Moving { kind, axis, .. } = s.motion {
+                let v = values.next().copied().unwrap_or(0.0);
+                pose *= match kind {
+                    JointKind::Revolute => Isometry3::from_parts(
+                        Translation3::identity(),
+                        UnitQuaternion::from_axis_angle(&axis, v),
+                    ),
+                    JointKind::Prismatic => Translation3::from(axis.into_inner() * v).into(),
+                };
+            }
+            out.push((s.child.as_str(), pose));
+        }
+        Ok(out)
+    }
+
+    /// The tip link's pose in the base link's frame, the URDF's way (see [`UrdfPath::link_poses`]).
+    ///
+    /// # Errors
+    /// [`UrdfError::JointCount`] if `q.len()` is not [`UrdfPath::dof`].
+    pub fn tip_pose(&self, q: &[f64]) -> Result<Isometry3<f64>, UrdfError> {
+        Ok(self.link_poses(q)?.last().map_or_else(Isometry3::identity, |(_, p)| *p))
+    }
+}
