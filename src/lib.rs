@@ -7,5 +7,7 @@ pub use kin_core as core;
 pub use kin_ik as ik;
 /// Ready-made robots: the [`kin_robots`] crate.
 pub use kin_robots as robots;
+/// URDF import and export: the [`kin_urdf`] crate.
+pub use kin_urdf as urdf;
 
 pub use kin_core::nalgebra;

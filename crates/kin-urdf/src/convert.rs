@@ -12,36 +12,41 @@ use nalgebra::{Isometry3, Matrix3, RealField, Rotation3, Translation3, UnitQuate
 
 use crate::{UrdfError, UrdfPath};
 
-/// Tolerances of the conversion.
+/// The tolerance of the conversion's approximations.
 ///
-/// Modified DH needs the common normal of consecutive joint axes. For axes at a small angle `s` whose
-/// offset is `w`, that normal lies about `|w| / s` away, so exact parameters become huge and `f64` loses
-/// about `1e-16 |w| / s` in the chain's FK; treating the axes as parallel instead drops a tilt of `s`,
-/// an error of about `s` times the chain's reach. [`ConvertOptions::parallel_tolerance`] picks between
-/// the two. The default, `1e-9`, treats as parallel the axes of files that print angles such as
-/// `pi/2` to 12 digits (their axes disagree by about `1e-12`), and converts exactly axes that differ by
-/// `1e-7` or more (for example `1.5708` printed for `pi/2`, a tilt of `3.7e-6`). Axes between `1e-9` and
-/// about `1e-7` apart cannot be represented within `1e-10` by any modified-DH table in `f64`.
+/// Modified DH needs the common normal of consecutive joint axes, and two cases are ill-conditioned:
+///
+/// - **Nearly parallel axes.** For axes at a small angle `s` whose lateral offset is `w`, the common
+///   normal lies about `|w| / s` away along the axes: the exact table has huge `d` values, and `f64`
+///   loses about `2e-16 |w| / s` in the chain's FK. Treating the axes as parallel instead drops a tilt
+///   of `s`, an error of about `s` times the lever arm (the robot's size, or the distance to the far
+///   feet of other normals). The conversion estimates both errors for each pair of axes and takes the
+///   smaller one; it always treats as parallel a pair whose tilt costs less than
+///   [`ConvertOptions::tolerance`] at the tip. So CAD noise (axes parallel to 1e-15) and files that print
+///   `pi/2` to 12 digits (tilts of 1e-12) give parallel rows with small parameters, while a real tilt,
+///   or `1.5708` printed for `pi/2` (a tilt of 3.7e-6), is converted exactly. Axes about 1e-8 apart with
+///   an offset of 1 m are the worst case: either way about 1e-8 m is lost, which no modified-DH table in
+///   `f64` can avoid.
+/// - **Nearly coincident axes** (parallel, less than `tolerance` apart) are treated as coincident
+///   (`a = 0`).
+///
+/// The base link's frame serves as DH frame {0} (so that the chain's base is the identity and the
+/// first row reads like a published table) only when that costs less than `tolerance`; otherwise the
+/// base is DH frame 1 and the first row is zero.
 ///
 /// ```
 /// let o = kin_urdf::ConvertOptions::default();
-/// assert_eq!(o.parallel_tolerance, 1e-9);
-/// assert_eq!(o.distance_tolerance, 1e-12);
+/// assert_eq!(o.tolerance, 1e-12);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ConvertOptions {
-    /// Consecutive axes whose directions' cross product is shorter than this (the sine of the angle
-    /// between them) are parallel (or anti-parallel). Also the tolerance on the base link's x axis being
-    /// perpendicular to the first axis, when the base link's frame is used as frame {0}.
-    pub parallel_tolerance: f64,
-    /// Parallel axes closer than this (metres) are coincident, and the first axis must pass this close
-    /// to the base link's x axis for the base link's frame to serve as frame {0}.
-    pub distance_tolerance: f64,
+    /// The largest error (metres at the tip, or radians) an approximation may cost and always be taken.
+    pub tolerance: f64,
 }
 
 impl Default for ConvertOptions {
     fn default() -> Self {
-        ConvertOptions { parallel_tolerance: 1e-9, distance_tolerance: 1e-12 }
+        ConvertOptions { tolerance: 1e-12 }
     }
 }
 
@@ -127,10 +132,17 @@ fn closest_params(p1: &Vector3<f64>, z1: &Vector3<f64>, p2: &Vector3<f64>, z2: &
     (w.cross(z2).dot(&c) / s2, w.cross(z1).dot(&c) / s2)
 }
 
+/// The part of `v` perpendicular to the unit `z`, projected twice so that it is perpendicular to
+/// rounding even when `v` is nearly along `z`.
+fn reject(v: &Vector3<f64>, z: &Vector3<f64>) -> Vector3<f64> {
+    let p = v - z * v.dot(z);
+    p - z * p.dot(z)
+}
+
 /// `v` made perpendicular to the unit `z` and normalised; falls back to the base x, then y axis.
 fn perpendicular(v: &Vector3<f64>, z: &Vector3<f64>) -> Vector3<f64> {
     for candidate in [*v, Vector3::x(), Vector3::y()] {
-        let p = candidate - z * candidate.dot(z);
+        let p = reject(&candidate, z);
         if p.norm() > 1e-6 {
             return p.normalize();
         }
@@ -154,6 +166,65 @@ fn row(prev: &Frame, next: &Frame) -> (f64, f64, f64, f64) {
     (p.x, alpha, theta, d)
 }
 
+/// Unit roundoff of `f64`, times a few operations: the relative error of a computed point.
+const ROUNDING: f64 = 4.0 * f64::EPSILON;
+
+/// Two consecutive axes and their exact common normal.
+#[derive(Debug, Clone, Copy)]
+struct Pair {
+    /// `z_i × z_{i+1}`.
+    c: Vector3<f64>,
+    /// Its length, the sine of the angle between the axes.
+    s: f64,
+    /// The feet of the common normal, `(t, u)` along each axis from its point, unless parallel.
+    params: Option<(f64, f64)>,
+    /// How far from the base origin the exact normal's feet lie (0 when parallel).
+    reach: f64,
+}
+
+impl Pair {
+    fn new((p1, z1): &(Vector3<f64>, Vector3<f64>), (p2, z2): &(Vector3<f64>, Vector3<f64>)) -> Self {
+        let c = z1.cross(z2);
+        let s = c.norm();
+        let params = (s > 0.0).then(|| closest_params(p1, z1, p2, z2)).filter(|(t, u)| t.is_finite() && u.is_finite());
+        let reach = params.map_or(0.0, |(t, u)| (p1 + z1 * t).norm().max((p2 + z2 * u).norm()));
+        Pair { c, s, params, reach }
+    }
+}
+
+/// Which pairs of axes to treat as parallel.
+///
+/// Treating axes at an angle `s` as parallel drops a tilt of `s`: about `s * (1 + L)` at the tip, where
+/// `L` is the lever arm (the robot's size, and the feet of the normals taken exactly). Taking them
+/// exactly puts frames as far as the normal's feet, whose coordinates carry a rounding error of about
+/// `ROUNDING * reach`. Each pair gets the smaller error; an approximation below `tol` is always taken.
+/// Exact pairs lengthen the lever arm of the others, so the choice is repeated until it settles (the
+/// exact set only grows).
+fn choose_parallel(pairs: &[Pair], size: f64, tol: f64) -> Vec<bool> {
+    let error_exact = |p: &Pair| ROUNDING * (p.reach + size);
+    // Start from the pairs whose own error favours the parallel treatment with the robot as lever.
+    let mut parallel: Vec<bool> = pairs
+        .iter()
+        .map(|p| p.params.is_none() || p.s * (1.0 + size) <= tol.max(error_exact(p)))
+        .collect();
+    loop {
+        let lever = pairs.iter().zip(&parallel).filter(|(_, par)| !**par).map(|(p, _)| p.reach).fold(size, f64::max);
+        let mut changed = false;
+        for (p, par) in pairs.iter().zip(parallel.iter_mut()) {
+            if *par && p.params.is_some() {
+                let error_parallel = p.s * (1.0 + lever);
+                if error_parallel > tol && error_parallel > error_exact(p) {
+                    *par = false;
+                    changed = true;
+                }
+            }
+        }
+        if !changed {
+            return parallel;
+        }
+    }
+}
+
 impl UrdfPath {
     /// The path converted to a modified-DH table with the default [`ConvertOptions`].
     ///
@@ -174,15 +245,12 @@ impl UrdfPath {
     ///     <origin xyz="1 0 0"/><axis xyz="0 -1 0"/>
     ///     <limit lower="0" upper="0.5" effort="1" velocity="1"/></joint></robot>"#;
     /// let path = kin_urdf::Urdf::parse(xml)?.path("a", "b")?;
-    /// let strict = kin_urdf::ConvertOptions { parallel_tolerance: 1e-12, distance_tolerance: 1e-14 };
+    /// let strict = kin_urdf::ConvertOptions { tolerance: 0.0 };
     /// let table = path.table_with(&strict)?;
     /// assert_eq!(table.joints[0].kind(), kin_core::JointKind::Prismatic);
     /// # Ok::<(), kin_urdf::UrdfError>(())
     /// ```
     pub fn table_with(&self, options: &ConvertOptions) -> Result<DhTable, UrdfError> {
-        let ptol = options.parallel_tolerance;
-        let dtol = options.distance_tolerance;
-
         // Poses at q = 0: the joint frames of the movable joints (their axes as lines) and the links.
         let mut pose = Isometry3::identity();
         let mut lines: Vec<(Vector3<f64>, Vector3<f64>)> = Vec::new();
@@ -204,15 +272,30 @@ impl UrdfPath {
         let tip = pose;
         let n = lines.len();
 
-        // Frame {0}: the base link's own frame when its x axis is a common normal of its z axis and the
-        // first joint axis (then the chain's base is the identity); otherwise DH frame 1 itself.
+        let tol = options.tolerance;
+        // The robot's size, and the exact common normals of consecutive axes.
+        let size = lines.iter().map(|(p, _)| p.norm()).fold(tip.translation.vector.norm(), f64::max);
+        let pairs: Vec<Pair> = lines.windows(2).map(|w| Pair::new(&w[0], &w[1])).collect();
+        let parallel = choose_parallel(&pairs, size, tol);
+        // The lever arm of an approximation: the robot and the feet of the exact normals.
+        let lever = pairs
+            .iter()
+            .zip(&parallel)
+            .filter(|(_, par)| !**par)
+            .map(|(pair, _)| pair.reach)
+            .fold(size, f64::max);
+
+        // Frame {0}: the base link's own frame when its x axis is (to within `tol` at the tip) a common
+        // normal of its z axis and the first joint axis, so that the chain's base is the identity;
+        // otherwise DH frame 1 itself.
         let mut frame0: Option<Frame> = None;
         // Where the previous normal meets the current axis (d_i = 0 there).
         let mut foot = Vector3::zeros();
         let mut prev_x: Option<Vector3<f64>> = None;
         if let Some((p1, z1)) = lines.first() {
+            let tilt = Vector3::x().dot(z1).abs();
             let n0 = Vector3::x().cross(z1);
-            let compatible = Vector3::x().dot(z1).abs() <= ptol && p1.dot(&n0.normalize()).abs() <= dtol;
+            let compatible = tilt * (1.0 + lever) <= tol && n0.norm() > 0.5 && p1.dot(&n0.normalize()).abs() <= tol;
             if compatible {
                 let (_, u) = closest_params(&Vector3::zeros(), &Vector3::x(), p1, z1);
                 foot = p1 + z1 * u;
@@ -226,33 +309,35 @@ impl UrdfPath {
         let mut frames: Vec<Frame> = Vec::with_capacity(n);
         for i in 0..n {
             let (p, z) = lines[i];
-            let Some(&(p2, z2)) = lines.get(i + 1) else {
+            let (Some(&(p2, z2)), Some(pair)) = (lines.get(i + 1), pairs.get(i)) else {
                 // The last frame: origin where the previous normal meets the axis, x kept.
                 let x = perpendicular(&prev_x.unwrap_or_else(Vector3::x), &z);
                 frames.push(Frame { x, z, o: foot });
                 break;
             };
-            let c = z.cross(&z2);
-            let s = c.norm();
             let (origin, mut x, a, next_foot);
-            if s > ptol {
+            if let (false, Some((t, u))) = (parallel[i], pair.params) {
                 // Skew or intersecting: the common normal is unique.
-                let (t, u) = closest_params(&p, &z, &p2, &z2);
                 origin = p + z * t;
                 let far = p2 + z2 * u;
-                x = c / s;
+                // c is perpendicular to z only to about 1e-16 / s relative: project it exactly, or the
+                // frame's rotation would be off by that much (and a far tool with it).
+                x = reject(&pair.c, &z).normalize();
                 a = (far - origin).dot(&x);
                 next_foot = far;
             } else {
                 // Parallel or anti-parallel: any normal will do; take the one through `foot` (d_i = 0).
+                // The offset between the lines is measured at `foot`, where the normal must meet both
+                // (which matters when the axes are only nearly parallel).
                 origin = foot;
-                let v = p2 - origin;
-                let v_perp = v - z * v.dot(&z);
+                let nearest = p2 + z2 * (origin - p2).dot(&z2);
+                let v_perp = reject(&(nearest - origin), &z);
                 let dist = v_perp.norm();
-                if dist > dtol {
+                if dist > tol {
                     x = v_perp / dist;
                     a = dist;
                 } else {
+                    // Coincident axes.
                     x = perpendicular(&prev_x.unwrap_or_else(Vector3::x), &z);
                     a = v_perp.dot(&x);
                 }
