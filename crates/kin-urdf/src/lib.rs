@@ -39,7 +39,7 @@ use nalgebra::RealField;
 ///
 /// let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/urdf/panda.urdf"))?;
 /// let chain: kin_core::Chain<f64, 7> = kin_urdf::load_chain(&xml, "panda_link0", "panda_hand_tcp")?;
-/// let q = SVector::<f64, 7>::new(0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8);
+/// let q = SVector::<f64, 7>::from([0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8]);
 /// assert!(chain.within_limits(&q));
 /// // The same flange pose as Franka's published DH table (kin-robots), 0.1034 m above it.
 /// let flange: kin_core::Chain<f64, 7> = kin_urdf::load_chain(&xml, "panda_link0", "panda_link8")?;
