@@ -18,7 +18,10 @@ fn print_pose(label: &str, pose: &Isometry3<f64>) {
 }
 
 fn print_table(table: &DhTable) {
-    println!("{:>2}  {:<28} {:>4} {:>10} {:>10} {:>10} {:>10}  limits", "i", "joint", "kind", "a_{i-1}", "alpha_{i-1}", "d_i", "theta_i");
+    println!(
+        "{:>2}  {:<28} {:>4} {:>10} {:>10} {:>10} {:>10}  limits",
+        "i", "joint", "kind", "a_{i-1}", "alpha_{i-1}", "d_i", "theta_i"
+    );
     for (i, (j, name)) in table.joints.iter().zip(&table.names).enumerate() {
         let kind = match j.kind() {
             JointKind::Revolute => "R",

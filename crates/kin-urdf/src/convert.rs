@@ -203,10 +203,8 @@ impl Pair {
 fn choose_parallel(pairs: &[Pair], size: f64, tol: f64) -> Vec<bool> {
     let error_exact = |p: &Pair| ROUNDING * (p.reach + size);
     // Start from the pairs whose own error favours the parallel treatment with the robot as lever.
-    let mut parallel: Vec<bool> = pairs
-        .iter()
-        .map(|p| p.params.is_none() || p.s * (1.0 + size) <= tol.max(error_exact(p)))
-        .collect();
+    let mut parallel: Vec<bool> =
+        pairs.iter().map(|p| p.params.is_none() || p.s * (1.0 + size) <= tol.max(error_exact(p))).collect();
     loop {
         let lever = pairs.iter().zip(&parallel).filter(|(_, par)| !**par).map(|(p, _)| p.reach).fold(size, f64::max);
         let mut changed = false;
@@ -278,12 +276,8 @@ impl UrdfPath {
         let pairs: Vec<Pair> = lines.windows(2).map(|w| Pair::new(&w[0], &w[1])).collect();
         let parallel = choose_parallel(&pairs, size, tol);
         // The lever arm of an approximation: the robot and the feet of the exact normals.
-        let lever = pairs
-            .iter()
-            .zip(&parallel)
-            .filter(|(_, par)| !**par)
-            .map(|(pair, _)| pair.reach)
-            .fold(size, f64::max);
+        let lever =
+            pairs.iter().zip(&parallel).filter(|(_, par)| !**par).map(|(pair, _)| pair.reach).fold(size, f64::max);
 
         // Frame {0}: the base link's own frame when its x axis is (to within `tol` at the tip) a common
         // normal of its z axis and the first joint axis, so that the chain's base is the identity;

@@ -132,18 +132,15 @@ pub fn to_urdf<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>) -> Stri
 /// ```
 pub fn to_urdf_named<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, names: &ExportNames<N>) -> String {
     let c = to_f64::<T>;
-    let iso = |x: Isometry3<T>| nalgebra::try_convert::<Isometry3<T>, Isometry3<f64>>(x).unwrap_or(Isometry3::identity());
-    let unbounded_slide = chain
-        .joints()
-        .iter()
-        .any(|j| j.kind() == JointKind::Prismatic && j.limits() == Limits::Continuous);
+    let iso =
+        |x: Isometry3<T>| nalgebra::try_convert::<Isometry3<T>, Isometry3<f64>>(x).unwrap_or(Isometry3::identity());
+    let unbounded_slide =
+        chain.joints().iter().any(|j| j.kind() == JointKind::Prismatic && j.limits() == Limits::Continuous);
     let version = if unbounded_slide { "1.2" } else { "1.0" };
     let mut out = String::new();
     let _ = writeln!(out, "<?xml version=\"1.0\"?>");
-    let _ = writeln!(
-        out,
-        "<!-- Written by kin-urdf from a modified-DH chain of {N} joints: link_i is DH frame {{i}}. -->"
-    );
+    let _ =
+        writeln!(out, "<!-- Written by kin-urdf from a modified-DH chain of {N} joints: link_i is DH frame {{i}}. -->");
     let _ = writeln!(out, "<robot name=\"{}\" version=\"{version}\">", escape(&names.robot));
     let link_names: Vec<String> = (0..=N).map(|i| format!("link_{i}")).collect();
     for link in core::iter::once(&names.base_link).chain(&link_names).chain(core::iter::once(&names.tip_link)) {
@@ -152,7 +149,9 @@ pub fn to_urdf_named<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, n
     fixed_joint(&mut out, "base_fixed_joint", &names.base_link, &link_names[0], &iso(*chain.base()));
     for (i, joint) in chain.joints().iter().enumerate() {
         let row = match joint.kind() {
-            JointKind::Revolute => kin_core::Joint::revolute(c(joint.a()), c(joint.alpha()), c(joint.d()), c(joint.theta())),
+            JointKind::Revolute => {
+                kin_core::Joint::revolute(c(joint.a()), c(joint.alpha()), c(joint.d()), c(joint.theta()))
+            }
             JointKind::Prismatic => {
                 kin_core::Joint::prismatic(c(joint.a()), c(joint.alpha()), c(joint.theta()), c(joint.d()))
             }

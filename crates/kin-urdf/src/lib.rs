@@ -47,7 +47,11 @@ use nalgebra::RealField;
 /// assert!(error < 1e-14);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
-pub fn load_chain<T: RealField + Copy, const N: usize>(xml: &str, base: &str, tip: &str) -> Result<Chain<T, N>, UrdfError> {
+pub fn load_chain<T: RealField + Copy, const N: usize>(
+    xml: &str,
+    base: &str,
+    tip: &str,
+) -> Result<Chain<T, N>, UrdfError> {
     Urdf::parse(xml)?.path(base, tip)?.chain()
 }
 

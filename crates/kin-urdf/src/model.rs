@@ -226,11 +226,7 @@ fn step(j: &RawJoint) -> Result<Step, UrdfError> {
                 return Err(non_finite("axis"));
             }
             let axis = Unit::try_new(axis, 0.0).ok_or_else(|| UrdfError::ZeroAxis { joint: j.name.clone() })?;
-            let limits = if j.kind == urdf_rs::JointType::Continuous {
-                Limits::Continuous
-            } else {
-                limits(j)?
-            };
+            let limits = if j.kind == urdf_rs::JointType::Continuous { Limits::Continuous } else { limits(j)? };
             Motion::Moving { kind, axis, limits }
         }
     };
@@ -327,10 +323,9 @@ impl UrdfPath {
             if let Motion::Moving { kind, axis, .. } = s.motion {
                 let v = values.next().copied().unwrap_or(0.0);
                 pose *= match kind {
-                    JointKind::Revolute => Isometry3::from_parts(
-                        Translation3::identity(),
-                        UnitQuaternion::from_axis_angle(&axis, v),
-                    ),
+                    JointKind::Revolute => {
+                        Isometry3::from_parts(Translation3::identity(), UnitQuaternion::from_axis_angle(&axis, v))
+                    }
                     JointKind::Prismatic => Translation3::from(axis.into_inner() * v).into(),
                 };
             }

@@ -51,11 +51,8 @@ fn real_urdfs_round_trip() {
 
 #[test]
 fn unbounded_slide_is_written_as_urdf_1_2() {
-    let chain: Chain<f64, 2> = Chain::new([
-        Joint::prismatic(0.1, FRAC_PI_2, 0.2, 0.3),
-        Joint::revolute(0.0, 0.0, 0.5, 0.0),
-    ])
-    .unwrap();
+    let chain: Chain<f64, 2> =
+        Chain::new([Joint::prismatic(0.1, FRAC_PI_2, 0.2, 0.3), Joint::revolute(0.0, 0.0, 0.5, 0.0)]).unwrap();
     let xml = kin_urdf::to_urdf(&chain);
     assert!(xml.contains("version=\"1.2\""));
     assert!(xml.contains("type=\"continuous\""));
@@ -97,7 +94,14 @@ fn length() -> impl Strategy<Value = f64> {
 }
 
 fn joint() -> impl Strategy<Value = Joint<f64>> {
-    (proptest::bool::weighted(0.3), length(), angle(), length(), angle(), proptest::option::of((-2.0..0.0f64, 0.0..2.0f64)))
+    (
+        proptest::bool::weighted(0.3),
+        length(),
+        angle(),
+        length(),
+        angle(),
+        proptest::option::of((-2.0..0.0f64, 0.0..2.0f64)),
+    )
         .prop_map(|(prismatic, a, alpha, d, theta, limits)| {
             let j = if prismatic { Joint::prismatic(a, alpha, theta, d) } else { Joint::revolute(a, alpha, d, theta) };
             match limits {

@@ -76,7 +76,17 @@ fn wrong_joint_count_says_how_many() {
 fn unsupported_joints_on_the_path() {
     for kind in ["floating", "planar", "spherical"] {
         let e = err(&two_joints(&format!(r#"type="{kind}">"#)), "a", "c");
-        assert_eq!(e, UrdfError::UnsupportedJoint { joint: "j2".into(), kind: match kind { "floating" => "floating", "planar" => "planar", _ => "spherical" } });
+        assert_eq!(
+            e,
+            UrdfError::UnsupportedJoint {
+                joint: "j2".into(),
+                kind: match kind {
+                    "floating" => "floating",
+                    "planar" => "planar",
+                    _ => "spherical",
+                }
+            }
+        );
     }
     // Off the path they do not matter.
     let xml = two_joints(r#"type="floating">"#);

@@ -26,11 +26,19 @@ enum Kind {
 enum Relation {
     Random,
     /// Parallel (sign +1) or anti-parallel (-1), tilted by `tilt` radians.
-    Parallel { sign: f64, tilt: f64 },
+    Parallel {
+        sign: f64,
+        tilt: f64,
+    },
     /// The joint origin on the previous axis, the axis random.
-    Intersecting { t: f64 },
+    Intersecting {
+        t: f64,
+    },
     /// On the previous axis and along it.
-    Coincident { t: f64, sign: f64 },
+    Coincident {
+        t: f64,
+        sign: f64,
+    },
 }
 
 #[derive(Debug, Clone)]
@@ -192,14 +200,7 @@ fn spec() -> impl Strategy<Value = Spec> {
         2 => Just(Kind::Prismatic),
     ];
     // Origins: often axis-aligned (as in real files), otherwise random.
-    let angle = prop_oneof![
-        Just(0.0),
-        Just(PI / 2.0),
-        Just(-PI / 2.0),
-        Just(PI),
-        -PI..PI,
-        -PI..PI
-    ];
+    let angle = prop_oneof![Just(0.0), Just(PI / 2.0), Just(-PI / 2.0), Just(PI), -PI..PI, -PI..PI];
     let coord = prop_oneof![Just(0.0), -0.5..0.5f64, -0.5..0.5f64];
     (
         kind,
@@ -210,7 +211,15 @@ fn spec() -> impl Strategy<Value = Spec> {
         prop_oneof![Just(1.0), 0.5..2.0f64],
         proptest::bool::weighted(0.15),
     )
-        .prop_map(|(kind, relation, xyz, rpy, axis, scale, branch)| Spec { kind, relation, xyz, rpy, axis, scale, branch })
+        .prop_map(|(kind, relation, xyz, rpy, axis, scale, branch)| Spec {
+            kind,
+            relation,
+            xyz,
+            rpy,
+            axis,
+            scale,
+            branch,
+        })
 }
 
 /// Specs with at most 8 movable joints.
@@ -234,7 +243,13 @@ fn max_diff(a: &Matrix4<f64>, b: &Matrix4<f64>) -> f64 {
 }
 
 /// Converts, compares with the URDF's own FK, exports, imports and compares again.
-fn check<const N: usize>(xml: &str, base: &str, tip: &str, path: &[Written], qs: &[Vec<f64>]) -> Result<(), TestCaseError> {
+fn check<const N: usize>(
+    xml: &str,
+    base: &str,
+    tip: &str,
+    path: &[Written],
+    qs: &[Vec<f64>],
+) -> Result<(), TestCaseError> {
     let chain: Chain<f64, N> = kin_urdf::load_chain(xml, base, tip).map_err(|e| TestCaseError::fail(e.to_string()))?;
     let exported = kin_urdf::to_urdf(&chain);
     let back: Chain<f64, N> =
