@@ -8,6 +8,8 @@ mod error;
 mod jacobian;
 mod joint;
 mod kinematics;
+#[cfg(feature = "serde")]
+pub mod robot_file;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
 
