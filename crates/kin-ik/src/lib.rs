@@ -5,17 +5,21 @@
 mod driver;
 mod error;
 mod linalg;
+mod quintic;
 mod restarts;
 mod settings;
 mod solution;
 mod solver;
 mod solvers;
 mod target;
+mod trajectory;
 
 pub use error::IkError;
+pub use quintic::{InvalidQuintic, JointSample, Quintic};
 pub use restarts::Restarts;
 pub use settings::{LimitPolicy, NullSpace, Preferred, Settings};
 pub use solution::{Iteration, Observer, Solution, Trace};
 pub use solver::IkSolver;
 pub use solvers::{DampedLeastSquares, Damping, JacobianTranspose, PseudoInverse};
 pub use target::Target;
+pub use trajectory::{CartesianPath, PathError, Segments, Waypoint, straight_line};
