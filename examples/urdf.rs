@@ -1,4 +1,5 @@
-//! Loads a serial chain from a URDF and prints its modified-DH table and its FK at zero.
+//! Loads a serial chain from a URDF, prints its modified-DH table and its FK at zero, and solves one IK
+//! target (a reachable pose) with damped least squares and restarts.
 //!
 //! ```text
 //! cargo run --release --example urdf -- [FILE BASE TIP]
@@ -8,13 +9,27 @@
 use std::process::ExitCode;
 
 use kin::core::{Chain, JointKind, Limits};
+use kin::ik::{DampedLeastSquares, IkSolver, Restarts, Target};
 use kin::nalgebra::{Isometry3, SVector};
 use kin::urdf::DhTable;
+
+/// `x` with rounding noise below the printed precision shown as 0 (not -0.000000).
+fn clean(x: f64) -> f64 {
+    if x.abs() < 5e-7 { 0.0 } else { x }
+}
 
 fn print_pose(label: &str, pose: &Isometry3<f64>) {
     let t = pose.translation.vector;
     let (r, p, y) = pose.rotation.euler_angles();
-    println!("{label}: xyz = ({:.6}, {:.6}, {:.6}) m, rpy = ({:.6}, {:.6}, {:.6}) rad", t.x, t.y, t.z, r, p, y);
+    println!(
+        "{label}: xyz = ({:.6}, {:.6}, {:.6}) m, rpy = ({:.6}, {:.6}, {:.6}) rad",
+        clean(t.x),
+        clean(t.y),
+        clean(t.z),
+        clean(r),
+        clean(p),
+        clean(y)
+    );
 }
 
 fn print_table(table: &DhTable) {
@@ -36,10 +51,10 @@ fn print_table(table: &DhTable) {
             i + 1,
             name,
             kind,
-            j.a(),
-            j.alpha(),
-            j.d(),
-            j.theta()
+            clean(j.a()),
+            clean(j.alpha()),
+            clean(j.d()),
+            clean(j.theta())
         );
     }
     print_pose("base (DH frame {0} in the base link)", &table.base);
@@ -50,6 +65,23 @@ fn print_table(table: &DhTable) {
 fn run<const N: usize>(table: &DhTable) -> Result<(), Box<dyn std::error::Error>> {
     let chain: Chain<f64, N> = table.to_chain()?;
     print_pose("FK at q = 0 (tip link in the base link)", &chain.fk(&SVector::zeros()));
+
+    // One IK target: the pose at a configuration a quarter of the way from each range's centre to its
+    // upper limit (continuous joints: 0.5 rad), solved from the centres.
+    let goal_q = SVector::<f64, N>::from_fn(|i, _| match chain.joints()[i].limits() {
+        Limits::Bounded { lower, upper } => 0.5 * (lower + upper) + 0.25 * (upper - lower) * 0.5,
+        Limits::Continuous => 0.5,
+    });
+    let goal = chain.fk(&goal_q);
+    print_pose("\nIK target", &goal);
+    let solver = Restarts::new(DampedLeastSquares::default());
+    let sol = solver.solve(&chain, &Target::Pose(goal), &chain.limit_centres())?;
+    println!(
+        "solved in {} iterations ({} restarts): position error {:.1e} m, orientation error {:.1e} rad",
+        sol.total_iterations, sol.restarts, sol.position_error, sol.orientation_error
+    );
+    let q: Vec<String> = sol.q.iter().map(|x| format!("{x:.4}")).collect();
+    println!("q = [{}]", q.join(", "));
     Ok(())
 }
 
