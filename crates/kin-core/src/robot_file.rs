@@ -133,6 +133,17 @@ pub struct Pose {
 impl Pose {
     /// The pose of an isometry: its translation, and its rotation as a quaternion unless it is exactly
     /// the identity.
+    ///
+    /// ```
+    /// use kin_core::robot_file::Pose;
+    /// use nalgebra::{Isometry3, Translation3};
+    ///
+    /// let p = Pose::from_isometry(&Translation3::new(0.0, 0.0, 0.1).into());
+    /// assert_eq!(p, Pose { xyz: [0.0, 0.0, 0.1], rpy: None, quat_xyzw: None });
+    /// let turned = Isometry3::rotation(nalgebra::Vector3::new(0.0, 0.0, 0.5));
+    /// assert_eq!(Pose::from_isometry(&turned).to_isometry("tool")?, turned);
+    /// # Ok::<(), kin_core::robot_file::RobotFileError>(())
+    /// ```
     pub fn from_isometry(iso: &Isometry3<f64>) -> Self {
         let q = iso.rotation.quaternion();
         let quat_xyzw = (*q != Quaternion::identity()).then_some([q.i, q.j, q.k, q.w]);
@@ -180,6 +191,17 @@ impl Pose {
 ///
 /// For a revolute joint `theta` is the offset added to the joint value; for a prismatic one `d` is.
 /// Without `limits` the joint is [`Limits::Continuous`].
+///
+/// ```
+/// use kin_core::{JointKind, robot_file::JointEntry};
+///
+/// let e: JointEntry = serde_json::from_str(
+///     r#"{"name": "j1", "kind": "prismatic", "a": 0.1, "alpha": 0.0, "d": 0.0, "theta": 0.0}"#,
+/// )?;
+/// assert_eq!(e.kind, JointKind::Prismatic);
+/// assert_eq!(e.limits, None); // an unbounded slide
+/// # Ok::<(), serde_json::Error>(())
+/// ```
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct JointEntry {

@@ -52,6 +52,22 @@ impl Default for ConvertOptions {
 
 /// Where a URDF link sits on the converted chain: its pose is `base * A_1(q_1) ... A_k(q_k) * offset`,
 /// with `k` = [`LinkOffset::frame`] (0 for links above the first movable joint).
+///
+/// ```
+/// use nalgebra::SVector;
+///
+/// let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/urdf/z1.urdf"))?;
+/// let table = kin_urdf::load_table(&xml, "link00", "gripperStator")?;
+/// let chain: kin_core::Chain<f64, 6> = table.to_chain()?;
+/// let q = SVector::<f64, 6>::from([0.1, 1.0, -1.0, 0.2, 0.3, 0.4]);
+/// let frames = chain.link_frames(&q);
+/// // Where is URDF link `link03`?
+/// let link = table.links.iter().find(|l| l.link == "link03").unwrap();
+/// assert_eq!(link.frame, 3);
+/// let pose = frames[link.frame - 1] * link.offset;
+/// # let _ = pose;
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinkOffset {
     /// The URDF link's name.
@@ -389,6 +405,13 @@ impl UrdfPath {
 
 impl DhTable {
     /// The number of joints.
+    ///
+    /// ```
+    /// let xml = r#"<robot name="r"><link name="a"/><link name="b"/>
+    ///   <joint name="j" type="continuous"><parent link="a"/><child link="b"/></joint></robot>"#;
+    /// assert_eq!(kin_urdf::load_table(xml, "a", "b")?.dof(), 1);
+    /// # Ok::<(), kin_urdf::UrdfError>(())
+    /// ```
     pub fn dof(&self) -> usize {
         self.joints.len()
     }

@@ -305,6 +305,19 @@ impl UrdfPath {
     ///
     /// # Errors
     /// [`UrdfError::JointCount`] if `q.len()` is not [`UrdfPath::dof`].
+    ///
+    /// ```
+    /// let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/urdf/ur5.urdf"))?;
+    /// let path = kin_urdf::Urdf::parse(&xml)?.path("base_link", "tool0")?;
+    /// let q = [0.1, -1.2, 1.0, 0.3, -0.4, 0.5];
+    /// let poses = path.link_poses(&q)?;
+    /// assert_eq!(poses[0].0, "base_link");
+    /// // The chain's FK is the last of them.
+    /// let chain: kin_core::Chain<f64, 6> = path.chain()?;
+    /// let fk = chain.fk(&nalgebra::SVector::from(q));
+    /// assert!((fk.to_homogeneous() - poses.last().unwrap().1.to_homogeneous()).abs().max() < 1e-14);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
     pub fn link_poses(&self, q: &[f64]) -> Result<Vec<(&str, Isometry3<f64>)>, UrdfError> {
         if q.len() != self.dof() {
             return Err(UrdfError::JointCount {
