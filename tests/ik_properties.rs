@@ -188,11 +188,13 @@ fn success_rate<const N: usize>(chain: &Chain<f64, N>, count: usize) -> f64 {
 #[test]
 fn restarts_solve_random_panda_poses() {
     let rate = success_rate(&robots::panda(), 300);
+    println!("panda: DampedLeastSquares + 50 restarts from random seeds: {:.1} % of 300 poses", rate * 100.0);
     assert!(rate >= 0.99, "Panda success {rate}");
 }
 
 #[test]
 fn restarts_solve_random_ur5_poses() {
     let rate = success_rate(&robots::ur5(), 300);
+    println!("ur5: DampedLeastSquares + 50 restarts from random seeds: {:.1} % of 300 poses", rate * 100.0);
     assert!(rate >= 0.99, "UR5 success {rate}");
 }
