@@ -19,13 +19,19 @@ use kin::ik::{
 use kin::nalgebra::{Point3, Vector3, Vector4};
 use plotters::prelude::*;
 
+/// A straight-line motion of the excavator.
+type Path4 = CartesianPath<f64, 4>;
+
 /// The report's goal for the bucket tip.
 const GOAL: [f64; 3] = [-0.5, 0.0, 5.0];
 
 /// The report's first initial guess, and its second (as it should have been printed: the report's
 /// table shifts the theta columns, listing theta2, theta3, theta4, theta2).
 fn guesses() -> [(&'static str, Vector4<f64>); 2] {
-    [("first guess", Vector4::new(0.0, -FRAC_PI_4, FRAC_PI_4, 0.0)), ("second guess", Vector4::new(0.0, 4.0354, 2.477, 4.769))]
+    [
+        ("first guess", Vector4::new(0.0, -FRAC_PI_4, FRAC_PI_4, 0.0)),
+        ("second guess", Vector4::new(0.0, 4.0354, 2.477, 4.769)),
+    ]
 }
 
 /// The report's method: the full 6x4 geometric Jacobian with error (dp, 0, 0, 0), the Moore–Penrose
@@ -98,7 +104,11 @@ fn title(w: &mut impl Write, text: &str) -> std::io::Result<()> {
 fn section_dh(w: &mut impl Write, arm: &Chain<f64, 4>, q0: &Vector4<f64>) -> std::io::Result<()> {
     title(w, "1. Forward kinematics")?;
     writeln!(w, "Modified (Craig) DH table: A_i = RotX(alpha_{{i-1}}) TransX(a_{{i-1}}) RotZ(theta_i) TransZ(d_i)")?;
-    writeln!(w, "{:>3}  {:>4}  {:>10}  {:>12}  {:>8}  {:>8}  {:>14}", "i", "kind", "a_{i-1} m", "alpha_{i-1}", "d_i m", "theta_i", "limits rad")?;
+    writeln!(
+        w,
+        "{:>3}  {:>4}  {:>10}  {:>12}  {:>8}  {:>8}  {:>14}",
+        "i", "kind", "a_{i-1} m", "alpha_{i-1}", "d_i m", "theta_i", "limits rad"
+    )?;
     for (i, j) in arm.joints().iter().enumerate() {
         let kind = match j.kind() {
             JointKind::Revolute => "R",
@@ -133,7 +143,11 @@ fn section_dh(w: &mut impl Write, arm: &Chain<f64, 4>, q0: &Vector4<f64>) -> std
 }
 
 fn iteration_table(w: &mut impl Write, trace: &Trace<f64, 4>) -> std::io::Result<()> {
-    writeln!(w, "{:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}", "iteration", "x", "y", "z", "theta1", "theta2", "theta3", "theta4")?;
+    writeln!(
+        w,
+        "{:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}",
+        "iteration", "x", "y", "z", "theta1", "theta2", "theta3", "theta4"
+    )?;
     for it in &trace.iterations {
         let p = it.pose.translation.vector;
         let q = it.q;
@@ -155,7 +169,10 @@ fn iteration_table(w: &mut impl Write, trace: &Trace<f64, 4>) -> std::io::Result
 
 fn section_ik(w: &mut impl Write, arm: &Chain<f64, 4>) -> Result<(), Box<dyn Error>> {
     title(w, "2. Inverse kinematics to (-0.5, 0, 5)")?;
-    writeln!(w, "The report's method: pseudo-inverse of the 6x4 Jacobian, error (dp, 0, 0, 0), full steps, no limits.")?;
+    writeln!(
+        w,
+        "The report's method: pseudo-inverse of the 6x4 Jacobian, error (dp, 0, 0, 0), full steps, no limits."
+    )?;
     for (name, seed) in guesses() {
         let mut trace = Trace::default();
         let sol = report_solver().solve_observed(arm, &goal(), &seed, &mut trace)?;
@@ -169,7 +186,7 @@ fn section_ik(w: &mut impl Write, arm: &Chain<f64, 4>) -> Result<(), Box<dyn Err
     writeln!(w, "The same goal as a position target (3 rows), each solver with its defaults (limits [-pi, pi]")?;
     writeln!(w, "respected, 1e-6 m); the second guess lies outside the limits, so it starts from its equivalent")?;
     writeln!(w, "angles wrapped into [-pi, pi]:")?;
-    writeln!(w, "{:<22}  {:<13}  {:>10}  {:>12}  {}", "solver", "from", "iterations", "error m", "q")?;
+    writeln!(w, "{:<22}  {:<13}  {:>10}  {:>12}  q", "solver", "from", "iterations", "error m")?;
     let solvers: [(&str, Box<dyn IkSolver<f64, 4>>); 4] = [
         ("report's method", Box::new(report_solver())),
         ("PseudoInverse", Box::new(PseudoInverse::default())),
@@ -207,12 +224,16 @@ fn section_line(
     w: &mut impl Write,
     arm: &Chain<f64, 4>,
     q0: &Vector4<f64>,
-) -> Result<(CartesianPath<f64, 4>, Vec<CartesianPath<f64, 4>>), Box<dyn Error>> {
+) -> Result<(Path4, Vec<Path4>), Box<dyn Error>> {
     title(w, "3. Straight-line motion to (-0.5, 0, 5)")?;
     writeln!(w, "9 equal segments, each waypoint solved by the report's method from the previous solution:")?;
     let solver = report_solver();
     let nine = straight_line(&solver, arm, q0, &goal(), Segments::Count(9))?;
-    writeln!(w, "{:>8}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}", "waypoint", "iteration", "x", "y", "z", "theta1", "theta2", "theta3", "theta4")?;
+    writeln!(
+        w,
+        "{:>8}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}  {:>9}",
+        "waypoint", "iteration", "x", "y", "z", "theta1", "theta2", "theta3", "theta4"
+    )?;
     let mut q = *q0;
     for (k, wp) in nine.waypoints.iter().enumerate() {
         // Re-run the waypoint with a trace to print its joints at every iteration.
@@ -246,7 +267,14 @@ fn section_line(
         lines.push(straight_line(&solver, arm, q0, &goal(), Segments::Count(n))?);
     }
     let iterations = |p: &CartesianPath<f64, 4>| p.waypoints.iter().map(|w| w.iterations).sum::<usize>();
-    writeln!(w, "{:<28}  {:>10}  {:>10}  {:>12.6}", "direct IK (report's original)", 1, iterations(&direct), direct.max_deviation)?;
+    writeln!(
+        w,
+        "{:<28}  {:>10}  {:>10}  {:>12.6}",
+        "direct IK (report's original)",
+        1,
+        iterations(&direct),
+        direct.max_deviation
+    )?;
     for p in &lines {
         let label = format!("{} segments", p.waypoints.len());
         writeln!(w, "{:<28}  {:>10}  {:>10}  {:>12.6}", label, p.waypoints.len(), iterations(p), p.max_deviation)?;
@@ -254,7 +282,12 @@ fn section_line(
     Ok((direct, lines))
 }
 
-fn section_timing(w: &mut impl Write, arm: &Chain<f64, 4>, q0: &Vector4<f64>, budget: Duration) -> Result<(), Box<dyn Error>> {
+fn section_timing(
+    w: &mut impl Write,
+    arm: &Chain<f64, 4>,
+    q0: &Vector4<f64>,
+    budget: Duration,
+) -> Result<(), Box<dyn Error>> {
     title(w, "4. Timing")?;
     let solver = report_solver();
     let target = goal();
@@ -367,13 +400,15 @@ fn draw_paths(
         .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], RED.stroke_width(2)));
     chart
         .draw_series(LineSeries::new(line_points.clone(), BLUE.stroke_width(2)).point_size(3))?
-        .label(format!(
-            "{} waypoints, warm-started (max deviation {:.3} m)",
-            line.waypoints.len(),
-            line.max_deviation
-        ))
+        .label(format!("{} waypoints, warm-started (max deviation {:.3} m)", line.waypoints.len(), line.max_deviation))
         .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLUE.stroke_width(2)));
-    chart.configure_series_labels().position(SeriesLabelPosition::LowerRight).background_style(WHITE.mix(0.9)).border_style(BLACK).label_font(("sans-serif", 15)).draw()?;
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .label_font(("sans-serif", 15))
+        .draw()?;
     root.present()?;
     Ok(())
 }
