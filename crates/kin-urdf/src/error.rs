@@ -8,6 +8,8 @@ use kin_core::KinError;
 ///
 /// # When this occurs / how to handle it
 /// - [`UrdfError::Xml`]: the text is not well-formed XML or not a `<robot>` description. Fix the file.
+/// - [`UrdfError::TooLarge`]: the document exceeds [`Urdf::MAX_BYTES`](crate::Urdf::MAX_BYTES); nothing
+///   was parsed.
 /// - [`UrdfError::UnknownLink`], [`UrdfError::TipNotBelowBase`]: the base or tip link name is wrong, or
 ///   swapped. [`Urdf::link_names`](crate::Urdf::link_names) lists the links there are.
 /// - [`UrdfError::JointCount`]: the chain's `N` differs from the number of movable joints on the path.
@@ -16,7 +18,8 @@ use kin_core::KinError;
 /// - [`UrdfError::UnsupportedJoint`], [`UrdfError::MimicJoint`]: the path crosses a joint that a serial
 ///   chain of revolute and prismatic joints cannot represent. Choose another path or edit the file.
 /// - [`UrdfError::NonFinite`], [`UrdfError::ZeroAxis`], [`UrdfError::InvertedLimits`],
-///   [`UrdfError::MultipleParents`], [`UrdfError::KinematicLoop`]: the file is invalid URDF.
+///   [`UrdfError::MultipleParents`], [`UrdfError::KinematicLoop`], [`UrdfError::DuplicateLink`],
+///   [`UrdfError::DanglingJoint`]: the file is invalid URDF.
 /// - [`UrdfError::Chain`]: the converted parameters do not make a valid chain in the requested scalar
 ///   type (for example a length too large for `f32`).
 ///
@@ -41,6 +44,28 @@ pub enum UrdfError {
     Xml {
         /// The XML parser's description of the problem.
         message: String,
+    },
+    /// The document is larger than [`Urdf::MAX_BYTES`](crate::Urdf::MAX_BYTES).
+    #[error("the document is {bytes} bytes long, over the {limit}-byte limit")]
+    TooLarge {
+        /// The document's length.
+        bytes: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// Two `<link>` elements share a name.
+    #[error("two links are named `{link}`")]
+    DuplicateLink {
+        /// The repeated name.
+        link: String,
+    },
+    /// A joint on the path names a parent link that is not declared.
+    #[error("joint `{joint}` names link `{link}` as its parent, which is not declared")]
+    DanglingJoint {
+        /// The joint.
+        joint: String,
+        /// The undeclared link.
+        link: String,
     },
     /// No `<link>` of this name exists.
     #[error("unknown link `{link}`")]

@@ -1,5 +1,7 @@
 //! The parsed URDF and the serial path between two of its links.
 
+use std::collections::{HashMap, HashSet};
+
 use kin_core::{JointKind, Limits};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
@@ -32,8 +34,10 @@ struct RawJoint {
 
 /// A parsed URDF robot description: its links and joints, ready to extract serial paths from.
 ///
-/// Parsing checks only that the text is a well-formed `<robot>`; the joints of a path are validated
-/// when the path is taken ([`Urdf::path`]), so a bad element off the path does not stop a good one.
+/// Parsing checks that the text is a well-formed `<robot>` of at most [`Urdf::MAX_BYTES`] bytes whose
+/// link names are unique; the joints of a path are validated when the path is taken ([`Urdf::path`]),
+/// so a bad element off the path (a dangling joint, a loop among other links) does not stop a good one.
+/// Parsing takes time linear in the document's size and taking a path time linear in its length.
 ///
 /// ```
 /// let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/urdf/panda.urdf"))?;
@@ -48,7 +52,11 @@ struct RawJoint {
 pub struct Urdf {
     name: String,
     links: Vec<String>,
+    link_set: HashSet<String>,
     joints: Vec<RawJoint>,
+    /// For each child link, the joints that name it as their child (more than one is an error, found
+    /// when a path runs through that link).
+    parents: HashMap<String, Vec<usize>>,
 }
 
 /// One step of a path: a joint (fixed or movable) and the link it leads to.
@@ -116,14 +124,31 @@ pub(crate) fn rpy_rotation(rpy: [f64; 3]) -> UnitQuaternion<f64> {
 }
 
 impl Urdf {
+    /// The largest document [`Urdf::parse`] reads: 32 MiB. Real arm descriptions are tens of kilobytes
+    /// (meshes are separate files); the limit bounds the time and memory a hostile file can cost.
+    pub const MAX_BYTES: usize = 32 << 20;
+
     /// Parses a URDF document.
     ///
+    /// XML entity definitions (`<!ENTITY>` in a DOCTYPE) are not supported by the parser and are refused
+    /// as malformed, so entity-expansion bombs cannot expand.
+    ///
     /// # Errors
-    /// [`UrdfError::Xml`] if the text is not well-formed XML or not a `<robot>` description that the
-    /// `urdf-rs` parser accepts.
+    /// [`UrdfError::TooLarge`] for a document over [`Urdf::MAX_BYTES`], [`UrdfError::Xml`] if the text is
+    /// not well-formed XML or not a `<robot>` description that the `urdf-rs` parser accepts, and
+    /// [`UrdfError::DuplicateLink`] if two links share a name.
     pub fn parse(xml: &str) -> Result<Self, UrdfError> {
+        if xml.len() > Self::MAX_BYTES {
+            return Err(UrdfError::TooLarge { bytes: xml.len(), limit: Self::MAX_BYTES });
+        }
         let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::Xml { message: e.to_string() })?;
-        let links = robot.links.iter().map(|l| l.name.clone()).collect();
+        let links: Vec<String> = robot.links.iter().map(|l| l.name.clone()).collect();
+        let mut link_set = HashSet::with_capacity(links.len());
+        for link in &links {
+            if !link_set.insert(link.clone()) {
+                return Err(UrdfError::DuplicateLink { link: link.clone() });
+            }
+        }
         let joints = robot
             .joints
             .into_iter()
@@ -139,8 +164,12 @@ impl Urdf {
                 upper: j.limit.upper,
                 mimic: j.mimic.map(|m| m.joint),
             })
-            .collect();
-        Ok(Urdf { name: robot.name, links, joints })
+            .collect::<Vec<_>>();
+        let mut parents: HashMap<String, Vec<usize>> = HashMap::new();
+        for (i, j) in joints.iter().enumerate() {
+            parents.entry(j.child.clone()).or_default().push(i);
+        }
+        Ok(Urdf { name: robot.name, links, link_set, joints, parents })
     }
 
     /// The robot's name (the `name` attribute of `<robot>`).
@@ -165,32 +194,35 @@ impl Urdf {
     /// `base == tip` is a valid path without joints.
     pub fn path(&self, base: &str, tip: &str) -> Result<UrdfPath, UrdfError> {
         for link in [base, tip] {
-            if !self.links.iter().any(|l| l == link) {
+            if !self.link_set.contains(link) {
                 return Err(UrdfError::UnknownLink { link: link.to_owned() });
             }
         }
         // Walk up from the tip, one parent joint at a time.
         let mut up: Vec<&RawJoint> = Vec::new();
         let mut current = tip;
-        let mut visited = vec![tip];
+        let mut visited = HashSet::from([tip]);
         while current != base {
-            let mut parents = self.joints.iter().filter(|j| j.child == current);
-            let Some(joint) = parents.next() else {
-                return Err(UrdfError::TipNotBelowBase { base: base.to_owned(), tip: tip.to_owned() });
+            let parents = self.parents.get(current).map(Vec::as_slice).unwrap_or_default();
+            let joint = match parents {
+                [] => return Err(UrdfError::TipNotBelowBase { base: base.to_owned(), tip: tip.to_owned() }),
+                [one] => &self.joints[*one],
+                [first, second, ..] => {
+                    return Err(UrdfError::MultipleParents {
+                        link: current.to_owned(),
+                        first: self.joints[*first].name.clone(),
+                        second: self.joints[*second].name.clone(),
+                    });
+                }
             };
-            if let Some(second) = parents.next() {
-                return Err(UrdfError::MultipleParents {
-                    link: current.to_owned(),
-                    first: joint.name.clone(),
-                    second: second.name.clone(),
-                });
+            if !self.link_set.contains(&joint.parent) {
+                return Err(UrdfError::DanglingJoint { joint: joint.name.clone(), link: joint.parent.clone() });
             }
             up.push(joint);
             current = &joint.parent;
-            if visited.contains(&current) {
+            if !visited.insert(current) {
                 return Err(UrdfError::KinematicLoop { link: current.to_owned() });
             }
-            visited.push(current);
         }
         let steps = up.into_iter().rev().map(step).collect::<Result<Vec<_>, _>>()?;
         Ok(UrdfPath { base: base.to_owned(), tip: tip.to_owned(), steps })
