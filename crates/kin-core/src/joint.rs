@@ -61,11 +61,13 @@ impl<T: RealField + Copy> Limits<T> {
         }
     }
 
-    /// The middle of the range, or `None` for a continuous joint.
+    /// The middle of the range, or `None` for a continuous joint. Finite for any finite limits (the
+    /// halves are added, so limits near the largest float do not overflow).
     pub fn centre(&self) -> Option<T> {
+        let half = nalgebra::convert::<f64, T>(0.5);
         match *self {
             Limits::Continuous => None,
-            Limits::Bounded { lower, upper } => Some((lower + upper) * nalgebra::convert(0.5)),
+            Limits::Bounded { lower, upper } => Some(lower * half + upper * half),
         }
     }
 }

@@ -121,3 +121,10 @@ fn manipulability_vanishes_at_singularities() {
     let bent = SVector::<f64, 6>::from_column_slice(&[0.1, 0.5, 0.2, -1.2, 0.3, 1.0]);
     assert!(panda_like.manipulability(&bent) > 1e-3);
 }
+
+#[test]
+fn limit_centres_do_not_overflow() {
+    let huge = Limits::Bounded { lower: f64::MAX * 0.9, upper: f64::MAX };
+    assert!(huge.centre().unwrap().is_finite());
+    assert_eq!(Limits::Bounded { lower: -1.0, upper: 3.0 }.centre(), Some(1.0));
+}
