@@ -1,6 +1,6 @@
 //! The solver configurations the IK protocol and the `ik` bench measure, defined once.
 
-use kin_ik::{DampedLeastSquares, Damping, IkSolver, JacobianTranspose, PseudoInverse, Restarts, Settings, Stall};
+use kin_ik::{DampedLeastSquares, IkSolver, JacobianTranspose, PseudoInverse, Restarts, Settings, Stall};
 use nalgebra::RealField;
 
 /// `settings` with stall detection ([`Stall::default`]: the error must quarter every 4 steps), the
@@ -12,8 +12,7 @@ pub fn with_stall(settings: Settings) -> Settings {
 /// The damped least-squares configuration for restarts: Levenberg–Marquardt with `mu_min` 0.1 (the
 /// default is Sugihara's 1), which takes longer steps far from a solution, and stall detection.
 pub fn dls_for_restarts() -> DampedLeastSquares {
-    let dls = DampedLeastSquares::default();
-    DampedLeastSquares { settings: with_stall(dls.settings), damping: Damping::Adaptive { mu_min: 0.1, bias: 1e-6 } }
+    DampedLeastSquares::for_restarts()
 }
 
 /// kin's configurations, labelled: each solver alone from the seed with its defaults, then

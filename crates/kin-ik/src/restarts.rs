@@ -17,6 +17,9 @@ use crate::{IkError, IkSolver, Iteration, Observer, Settings, Solution, Target};
 /// optional `time_budget` also stops restarting once it has passed (checked between attempts, so it
 /// makes results depend on the machine's speed; leave it `None` for reproducible answers).
 ///
+/// Wrap [`DampedLeastSquares::for_restarts`](crate::DampedLeastSquares::for_restarts) (stall detection on)
+/// rather than the default solver, which spends its whole budget on each hopeless attempt.
+///
 /// Errors other than [`IkError::NotConverged`] (bad input, unreachable targets) are returned at once.
 /// If no attempt converges, `NotConverged` carries the best configuration over all attempts.
 ///
@@ -27,7 +30,7 @@ use crate::{IkError, IkSolver, Iteration, Observer, Settings, Solution, Target};
 /// let panda = kin_robots::panda::<f64>();
 /// let q = SVector::<f64, 7>::from_column_slice(&[0.3, -0.4, 0.2, -2.0, 0.1, 1.8, 0.5]);
 /// let goal = panda.fk(&q);
-/// let solver = Restarts::new(DampedLeastSquares::default()).with_restarts(50);
+/// let solver = Restarts::new(DampedLeastSquares::for_restarts()).with_restarts(50);
 /// let sol = solver.solve(&panda, &Target::Pose(goal), &panda.limit_centres())?;
 /// assert!(sol.position_error <= 1e-6 && panda.within_limits(&sol.q));
 /// # Ok::<(), Box<dyn std::error::Error>>(())

@@ -70,6 +70,36 @@ impl DampedLeastSquares {
     pub fn with_settings(self, settings: Settings) -> Self {
         DampedLeastSquares { settings, ..self }
     }
+
+    /// The configuration to wrap in [`Restarts`](crate::Restarts): adaptive damping with `mu_min` 0.1
+    /// (longer steps far from a solution) and [`Stall`](crate::Stall) detection, so that an attempt
+    /// heading nowhere hands over to a restart after a few steps instead of spending its whole budget.
+    /// On its own, without restarts, prefer [`DampedLeastSquares::default`], which never gives up early.
+    /// This is the configuration the benchmark protocol measures (`docs/benchmarks.md`).
+    ///
+    /// ```
+    /// use kin_ik::{DampedLeastSquares, IkSolver, Restarts, Target};
+    /// use nalgebra::SVector;
+    ///
+    /// let panda = kin_robots::panda::<f64>();
+    /// let q = SVector::<f64, 7>::from_column_slice(&[0.3, -0.4, 0.2, -2.0, 0.1, 1.8, 0.5]);
+    /// let solver = Restarts::new(DampedLeastSquares::for_restarts()).with_restarts(100);
+    /// let sol = solver.solve(&panda, &Target::Pose(panda.fk(&q)), &panda.limit_centres())?;
+    /// assert!(sol.position_error <= 1e-6 && sol.orientation_error <= 1e-6);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn for_restarts() -> Self {
+        DampedLeastSquares {
+            settings: Settings { stall: Some(crate::Stall::default()), ..Settings::default() },
+            damping: Damping::Adaptive { mu_min: 0.1, bias: 1e-6 },
+        }
+    }
+
+    /// The settings it iterates with (also [`IkSolver::settings`](crate::IkSolver::settings), which
+    /// needs the scalar and `N` spelled out when called on the concrete type).
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
 }
 
 impl StepRule for DampedLeastSquares {

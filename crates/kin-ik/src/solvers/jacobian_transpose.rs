@@ -42,6 +42,12 @@ impl JacobianTranspose {
     pub fn with_settings(self, settings: Settings) -> Self {
         JacobianTranspose { settings }
     }
+
+    /// The settings it iterates with (also [`IkSolver::settings`](crate::IkSolver::settings), which
+    /// needs the scalar and `N` spelled out when called on the concrete type).
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
 }
 
 impl StepRule for JacobianTranspose {

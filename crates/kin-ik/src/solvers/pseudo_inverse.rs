@@ -55,6 +55,12 @@ impl PseudoInverse {
     pub fn with_settings(self, settings: Settings) -> Self {
         PseudoInverse { settings, ..self }
     }
+
+    /// The settings it iterates with (also [`IkSolver::settings`](crate::IkSolver::settings), which
+    /// needs the scalar and `N` spelled out when called on the concrete type).
+    pub fn settings(&self) -> &Settings {
+        &self.settings
+    }
 }
 
 impl StepRule for PseudoInverse {
