@@ -169,8 +169,8 @@ impl<T: RealField + Copy, const N: usize> Point<T, N> {
     }
 }
 
-/// Runs one attempt of `rule` from `seed` (validated here too), reporting iterations to `observer`
-/// with the given attempt number.
+/// Runs one attempt of `rule` from `seed` (validated here too), reporting iterations to `observer` as
+/// attempt 0 ([`Restarts`](crate::Restarts) renumbers them).
 pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
     rule: &R,
     settings: &Settings,
@@ -304,8 +304,8 @@ pub(crate) fn solve<T: RealField + Copy, const N: usize, R: StepRule>(
 
         let (candidate, candidate_j) = task.at(q);
         // A step is kept if it lowers the cost, or, with a secondary task, if it keeps the task within
-        // NULL_SPACE_SLACK times its tolerances (the next step corrects it). A NaN cost never compares less, so it
-        // is refused too.
+        // NULL_SPACE_SLACK times its tolerances (the next step corrects it). A NaN cost never compares
+        // less, so it is refused too.
         let slack: T = c(NULL_SPACE_SLACK);
         let near = null_step.is_some() && candidate.within(tol_p2 * slack * slack, tol_r2 * slack * slack);
         accepted = !rule.rejects_worse() || candidate.cost < base.cost || near;
