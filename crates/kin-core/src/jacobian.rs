@@ -1,6 +1,6 @@
 //! Geometric Jacobians and manipulability, from the same one-pass walk as forward kinematics.
 
-use nalgebra::{IsometryMatrix3, Matrix6, Point3, RealField, SMatrix, SVector, Vector3};
+use nalgebra::{IsometryMatrix3, Point3, RealField, SMatrix, SVector, Vector3};
 
 use crate::kinematics::Frame;
 use crate::{Chain, JointKind};
@@ -118,7 +118,9 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
 
     /// Yoshikawa's manipulability of the tool, `sqrt(det(J J^T))` for `N >= 6`, and in general the
     /// product of the `min(N, 6)` singular values of the world-frame Jacobian (for `N < 6`,
-    /// `det(J J^T)` is always 0, and the product equals `sqrt(det(J^T J))`). Zero at a singularity.
+    /// `det(J J^T)` is always 0, and the product equals `sqrt(det(J^T J))`). Zero at a singularity;
+    /// computed from the determinant of the smaller Gram matrix (`J^T J` or `J J^T`) by pivoted
+    /// elimination, so it is finite for any finite `q`.
     ///
     /// ```
     /// use kin_core::{Chain, Joint};
@@ -134,11 +136,40 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
     /// ```
     pub fn manipulability(&self, q: &SVector<T, N>) -> T {
         let j = self.jacobian(q);
-        let jjt: Matrix6<T> = j * j.transpose();
-        let mut ev: [T; 6] = jjt.symmetric_eigen().eigenvalues.into();
-        // The largest min(N, 6) eigenvalues of J J^T are the squared singular values of J.
-        ev.sort_unstable_by(|a, b| b.partial_cmp(a).unwrap_or(core::cmp::Ordering::Equal));
-        let product = ev.iter().take(N.min(6)).fold(T::one(), |acc, &e| acc * e.max(T::zero()));
-        product.sqrt()
+        // The smaller Gram matrix: its determinant is the product of the squared singular values.
+        let det = if N <= 6 { determinant(j.transpose() * j) } else { determinant(j * j.transpose()) };
+        det.max(T::zero()).sqrt()
     }
+}
+
+/// The determinant of a small square matrix by Gaussian elimination with partial pivoting: the product
+/// of the pivots (0 as soon as a column has no non-zero pivot left). Needs no dimension traits, so it
+/// works for any `D`, and never divides by zero.
+fn determinant<T: RealField + Copy, const D: usize>(mut a: SMatrix<T, D, D>) -> T {
+    let mut det = T::one();
+    for k in 0..D {
+        let mut pivot = k;
+        for r in k + 1..D {
+            if a[(r, k)].abs() > a[(pivot, k)].abs() {
+                pivot = r;
+            }
+        }
+        let p = a[(pivot, k)];
+        if p == T::zero() {
+            return T::zero();
+        }
+        if pivot != k {
+            a.swap_rows(k, pivot);
+            det = -det;
+        }
+        det *= p;
+        for r in k + 1..D {
+            let f = a[(r, k)] / p;
+            for c in k..D {
+                let v = a[(k, c)];
+                a[(r, c)] -= f * v;
+            }
+        }
+    }
+    det
 }

@@ -128,3 +128,27 @@ fn limit_centres_do_not_overflow() {
     assert!(huge.centre().unwrap().is_finite());
     assert_eq!(Limits::Bounded { lower: -1.0, upper: 3.0 }.centre(), Some(1.0));
 }
+
+/// The f32 rank-2 case the urdf_load fuzzer found: manipulability stays finite (an eigen-decomposition
+/// of J J^T gave inf and NaN here).
+#[test]
+fn f32_manipulability_of_a_rank_deficient_jacobian_is_finite() {
+    use nalgebra::{UnitQuaternion, Vector3};
+    let chain: Chain<f32, 3> = Chain::new([
+        Joint::revolute(0.0, -1.5707964, 0.0, 1.2881467e-17).with_limits(-0.7853982, 3.9269907),
+        Joint::revolute(0.4318, -0.0, -1.2350603e-33, 0.0).with_limits(0.0, 0.7853982),
+        Joint::revolute(0.0, -0.0, 0.0, 0.0).with_limits(-1.9198622, 3.9670596),
+    ])
+    .unwrap()
+    .with_tool(Isometry3::from_parts(
+        Translation3::new(0.0, 0.0, 0.15005),
+        UnitQuaternion::from_axis_angle(&Vector3::z_axis(), -1.2881467e-17),
+    ));
+    let q = SVector::<f32, 3>::new(1.5707963, 0.3926991, 1.0235987);
+    let m = chain.manipulability(&q);
+    assert!(m.is_finite() && m >= 0.0, "manipulability {m}");
+    // And it agrees with the f64 figure of the same chain.
+    let j = chain.jacobian(&q).map(f64::from);
+    let expected = (j.transpose() * j).determinant().max(0.0).sqrt();
+    assert!((f64::from(m) - expected).abs() <= 1e-4 * (1.0 + expected), "{m} vs {expected}");
+}
