@@ -130,8 +130,9 @@ fn limit_centres_do_not_overflow() {
 }
 
 /// The f32 rank-2 case the urdf_load fuzzer found: manipulability stays finite (an eigen-decomposition
-/// of J J^T gave inf and NaN here).
+/// of J J^T gave inf and NaN here). The numbers are the fuzzer's, as found.
 #[test]
+#[allow(clippy::approx_constant)]
 fn f32_manipulability_of_a_rank_deficient_jacobian_is_finite() {
     use nalgebra::{UnitQuaternion, Vector3};
     let chain: Chain<f32, 3> = Chain::new([
