@@ -1,0 +1,366 @@
+//! Checks shared by the targets: kinematics on a built chain, and the promises of an IK solve.
+
+use kin_core::{Chain, JointKind, Limits};
+use kin_ik::{IkError, IkSolver, Iteration, LimitPolicy, Settings, Solution, Target};
+use nalgebra::{Isometry3, Matrix3, Point3, Quaternion, RealField, SVector, Translation3, UnitQuaternion, Vector6};
+
+/// `x` as `f64` (NaN if it has no `f64` value).
+pub fn f<T: RealField + Copy>(x: T) -> f64 {
+    x.to_subset().unwrap_or(f64::NAN)
+}
+
+/// The largest finite value of `T`, as `f64`.
+pub fn max_of<T: RealField + Copy>() -> f64 {
+    T::max_value().map_or(f64::MAX, f)
+}
+
+/// A pose from a translation and either roll-pitch-yaw angles or the four coordinates of a quaternion
+/// `(x, y, z, w)`. A finite non-zero quaternion is normalised (scaled first, so that huge and tiny
+/// coordinates normalise too); any other is kept as given, a non-finite "rotation" that checked
+/// constructors must refuse.
+pub fn pose(xyz: [f64; 3], rotation: Result<[f64; 3], [f64; 4]>) -> Isometry3<f64> {
+    let rotation = match rotation {
+        Ok([r, p, y]) => UnitQuaternion::from_euler_angles(r, p, y),
+        Err([x, y, z, w]) => {
+            let q = Quaternion::new(w, x, y, z);
+            let m = q.coords.amax();
+            if m.is_finite() && m > 0.0 {
+                UnitQuaternion::new_normalize(q / m)
+            } else if m == 0.0 {
+                UnitQuaternion::identity()
+            } else {
+                UnitQuaternion::new_unchecked(q)
+            }
+        }
+    };
+    Isometry3::from_parts(Translation3::new(xyz[0], xyz[1], xyz[2]), rotation)
+}
+
+/// Whether every coordinate of an isometry is finite.
+pub fn iso_finite<T: RealField + Copy>(iso: &Isometry3<T>) -> bool {
+    iso.translation.vector.iter().chain(iso.rotation.coords.iter()).all(|x| x.is_finite())
+}
+
+/// An upper bound on the size of every position the chain's kinematics compute at `q`: the base's and
+/// the tool's offsets plus every row's `|a| + |d|` (and `|q|` for a prismatic joint). Each position
+/// FK forms is a sum of vectors of these lengths turned by rotations, so if the bound is finite (with
+/// a margin for rounding), so is every position: a non-finite result with a smaller bound is a bug,
+/// while a chain near `T::MAX` may overflow to infinity, which is allowed.
+pub fn position_bound<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, q: &SVector<T, N>) -> f64 {
+    let mut bound = f(chain.base().translation.vector.norm()) + f(chain.tool().translation.vector.norm());
+    for (j, &x) in chain.joints().iter().zip(q.iter()) {
+        bound += f(j.a()).abs() + f(j.d()).abs();
+        if j.kind() == JointKind::Prismatic {
+            bound += f(x).abs();
+        }
+    }
+    bound
+}
+
+/// Bitwise equality that also holds for NaN.
+fn same<'a, T: RealField + Copy + 'a>(a: impl IntoIterator<Item = &'a T>, b: impl IntoIterator<Item = &'a T>) -> bool {
+    a.into_iter().zip(b).all(|(x, y)| f(*x).to_bits() == f(*y).to_bits())
+}
+
+/// Runs every kinematic query of the chain at `q` and checks what must hold:
+///
+/// - the queries that share one walk agree bit for bit (FK of `fk`, `fk_matrix`, `fk_and_jacobian`; the
+///   Jacobians of `jacobian`, `fk_and_jacobian` and `position_jacobian`);
+/// - with finite `q` and a [`position_bound`] below `T::MAX / 64`, every result is finite, the
+///   rotations are orthonormal, the last link frame times the tool is the FK, `clamp_to_limits` lands
+///   within the limits, and FK agrees with the reference product of [`kin_core::Joint::transform`];
+/// - the manipulability is finite and non-negative when the Jacobian's Gram matrix cannot overflow.
+pub fn kinematics<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, q: &SVector<T, N>) {
+    let c = nalgebra::convert::<f64, T>;
+    let fk = chain.fk(q);
+    let fkm = chain.fk_matrix(q);
+    let frames = chain.link_frames(q);
+    let frames_m = chain.link_frames_matrix(q);
+    let j = chain.jacobian(q);
+    let (pose, j2) = chain.fk_and_jacobian(q);
+    let jt = chain.jacobian_in_tool_frame(q);
+    let pj = chain.position_jacobian(q);
+    let point = Point3::new(c(0.25), c(-0.5), c(1.0));
+    let ja = chain.jacobian_at(q, &point);
+    let tp = chain.transform_point(q, &point);
+    let inside = chain.within_limits(q);
+    let clamped = chain.clamp_to_limits(q);
+    let centres = chain.limit_centres();
+    let _ = chain.reach_bound();
+    let m = chain.manipulability(q);
+
+    assert!(same(j.iter(), j2.iter()), "jacobian() differs from fk_and_jacobian()");
+    assert!(same(pj.iter(), j.fixed_rows::<3>(0).iter()), "position_jacobian() is not the Jacobian's top rows");
+    assert!(same(pose.translation.vector.iter(), fkm.translation.vector.iter()), "fk_and_jacobian() pose differs");
+    assert!(same(pose.rotation.matrix().iter(), fkm.rotation.matrix().iter()), "fk_and_jacobian() rotation differs");
+    assert!(same(fk.translation.vector.iter(), fkm.translation.vector.iter()), "fk() and fk_matrix() differ");
+    assert!(chain.within_limits(&centres), "limit centres are outside the limits");
+
+    let q_finite = q.iter().all(|x| x.is_finite());
+    if !q_finite {
+        assert!(!inside, "a non-finite configuration is within limits");
+        return;
+    }
+    assert!(chain.within_limits(&clamped), "clamp_to_limits({q:?}) = {clamped:?} is outside the limits");
+    if inside {
+        assert!(same(clamped.iter(), q.iter()), "clamp_to_limits moved a configuration within limits");
+    }
+    let bound = position_bound(chain, q);
+    let limit = max_of::<T>() / 64.0;
+    if !(bound <= limit) {
+        return;
+    }
+    let eps = f(T::default_epsilon());
+    let finite = |name: &str, ok: bool| assert!(ok, "{name} is not finite at q = {q:?} (position bound {bound:e})");
+    finite("fk", iso_finite(&fk));
+    finite("fk_matrix", fkm.translation.vector.iter().chain(fkm.rotation.matrix().iter()).all(|x| x.is_finite()));
+    finite("link_frames", frames.iter().all(iso_finite));
+    finite(
+        "link_frames_matrix",
+        frames_m.iter().all(|m| m.translation.vector.iter().chain(m.rotation.matrix().iter()).all(|x| x.is_finite())),
+    );
+    finite("jacobian", j.iter().all(|x| x.is_finite()));
+    finite("jacobian_in_tool_frame", jt.iter().all(|x| x.is_finite()));
+    finite("jacobian_at", ja.iter().all(|x| x.is_finite()));
+    finite("transform_point", tp.coords.iter().all(|x| x.is_finite()));
+
+    let rot_tol = 1e4 * eps * (N as f64 + 2.0);
+    let r = fkm.rotation.matrix();
+    let ortho = (r.transpose() * r - Matrix3::identity()).amax();
+    assert!(f(ortho) <= rot_tol, "FK rotation is not orthonormal ({ortho:?}) at q = {q:?}");
+    let unit = (fk.rotation.coords.norm() - T::one()).abs();
+    assert!(f(unit) <= rot_tol, "FK quaternion is not unit ({unit:?}) at q = {q:?}");
+
+    let pos_tol = 1e4 * eps * (N as f64 + 2.0) * (1.0 + bound);
+    // The last link frame times the tool is the FK.
+    let last = frames_m.last().map_or_else(|| chain.base().to_homogeneous(), |m| m.to_homogeneous());
+    let composed = last * chain.tool().to_homogeneous();
+    let diff = composed - fkm.to_homogeneous();
+    let dt = f(diff.fixed_view::<3, 1>(0, 3).amax());
+    let dr = f(diff.fixed_view::<3, 3>(0, 0).amax());
+    assert!(dt <= pos_tol && dr <= rot_tol, "last link frame * tool != FK (by {dt:e} m, {dr:e}) at q = {q:?}");
+
+    // The reference product of the rows' own transforms.
+    let mut reference = *chain.base();
+    for (joint, &x) in chain.joints().iter().zip(q.iter()) {
+        reference *= joint.transform(x);
+    }
+    reference *= *chain.tool();
+    if iso_finite(&reference) {
+        let diff = reference.to_homogeneous() - fkm.to_homogeneous();
+        let dt = f(diff.fixed_view::<3, 1>(0, 3).amax());
+        let dr = f(diff.fixed_view::<3, 3>(0, 0).amax());
+        assert!(
+            dt <= pos_tol && dr <= rot_tol,
+            "FK differs from the product of Joint::transform by {dt:e} m and {dr:e} at q = {q:?}"
+        );
+    }
+
+    // J J^T's eigenvalues are at most N (4 b^2 + 1); their product of six must not overflow.
+    let gram = (N as f64 * (4.0 * bound * bound + 1.0)).max(1.0);
+    if 6.0 * gram.log10() < limit.log10() - 1.0 {
+        assert!(m.is_finite() && m >= T::zero(), "manipulability {m:?} at q = {q:?}");
+    }
+}
+
+/// The configurations a chain is checked at: the given ones, zero, the limit centres, and each
+/// given one clamped into the limits.
+pub fn configurations<T: RealField + Copy, const N: usize>(
+    chain: &Chain<T, N>,
+    given: &[SVector<T, N>],
+) -> Vec<SVector<T, N>> {
+    let mut out = vec![SVector::zeros(), chain.limit_centres()];
+    for q in given {
+        out.push(*q);
+        out.push(chain.clamp_to_limits(q));
+    }
+    out
+}
+
+/// What validation must say about a solve before any iteration (the order of the checks is
+/// documented by [`IkError`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Expected {
+    InvalidSettings,
+    NonFiniteTarget,
+    InvalidWeights,
+    NonFiniteSeed(usize),
+    Unreachable,
+    Iterates,
+}
+
+fn expected<const N: usize>(
+    settings: &Settings,
+    chain: &Chain<f64, N>,
+    target: &Target<f64>,
+    seed: &SVector<f64, N>,
+) -> Expected {
+    let non_negative = |x: f64| x.is_finite() && x >= 0.0;
+    let bad_settings = !non_negative(settings.position_tolerance)
+        || !non_negative(settings.orientation_tolerance)
+        || settings.null_space.is_some_and(|ns| {
+            !(ns.gain.is_finite() && ns.gain > 0.0 && ns.gain <= 1.0 && ns.tolerance.is_finite() && ns.tolerance > 0.0)
+        })
+        || settings.max_step.is_some_and(|m| !(m.is_finite() && m > 0.0));
+    if bad_settings {
+        return Expected::InvalidSettings;
+    }
+    if !target_finite(target) {
+        return Expected::NonFiniteTarget;
+    }
+    let w = target.weights();
+    if w.iter().any(|&x| x < 0.0) || w.iter().all(|&x| x == 0.0) {
+        return Expected::InvalidWeights;
+    }
+    if let Some(j) = seed.iter().position(|x| !x.is_finite()) {
+        return Expected::NonFiniteSeed(j);
+    }
+    if w.fixed_rows::<3>(0).iter().any(|&x| x > 0.0)
+        && let Some(reach) = chain.reach_bound()
+    {
+        let distance = (target.position().coords - chain.base().translation.vector).norm();
+        if distance > reach * (1.0 + 1e-9) + 1e-12 {
+            return Expected::Unreachable;
+        }
+    }
+    Expected::Iterates
+}
+
+/// Whether every number of a target is finite (computed here, not by [`Target::is_finite`]).
+fn target_finite(target: &Target<f64>) -> bool {
+    match target {
+        Target::Pose(p) => iso_finite(p),
+        Target::WeightedPose { pose, weights } => iso_finite(pose) && weights.iter().all(|w| w.is_finite()),
+        Target::Position(p) | Target::PositionZeroRotation(p) => p.coords.iter().all(|x| x.is_finite()),
+    }
+}
+
+/// The task errors at `q`, computed afresh from `chain.fk` for each kind of target, as
+/// [`Target`]'s documentation defines them: the norms of the used (weighted) position and orientation
+/// rows, with the orientation error `log(R_target R_tool^T)` in the world frame.
+pub fn task_errors<const N: usize>(chain: &Chain<f64, N>, target: &Target<f64>, q: &SVector<f64, N>) -> (f64, f64) {
+    let tool = chain.fk(q);
+    let dp = target.position().coords - tool.translation.vector;
+    let dr = |goal: &UnitQuaternion<f64>| (goal * tool.rotation.inverse()).scaled_axis();
+    match target {
+        Target::Pose(p) => (dp.norm(), dr(&p.rotation).norm()),
+        Target::Position(_) | Target::PositionZeroRotation(_) => (dp.norm(), 0.0),
+        Target::WeightedPose { pose, weights } => {
+            let wp = dp.component_mul(&weights.fixed_rows::<3>(0));
+            let wr = dr(&pose.rotation).component_mul(&weights.fixed_rows::<3>(3));
+            (wp.norm(), wr.norm())
+        }
+    }
+}
+
+/// How a solve ended, for the fuzzers' statistics and tests.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// Converged.
+    Solved,
+    /// Ran out of iterations.
+    NotConverged,
+    /// Refused before iterating.
+    Refused,
+}
+
+/// Solves with `solver` (whose attempts are at most `1 + restarts`) and checks the promises of
+/// kin-ik:
+///
+/// - no panic, and refusals exactly as validation defines them, before any iteration;
+/// - every iterate the observer sees is finite and, under [`LimitPolicy::Clamp`], within the limits;
+/// - the work is bounded: `total_iterations <= max_iterations * (1 + restarts)`, `iterations <=
+///   max_iterations`, and the observer saw one report per iteration plus one per attempt;
+/// - an `Ok` has a finite `q`, within the limits under `Clamp`, whose FK (recomputed here) meets the
+///   target within the tolerances by the target kind's own rows and weights;
+/// - a `NotConverged` carries a finite best `q`, within the limits under `Clamp`.
+pub fn solve<const N: usize>(
+    solver: &dyn IkSolver<f64, N>,
+    restarts: usize,
+    chain: &Chain<f64, N>,
+    target: &Target<f64>,
+    seed: &SVector<f64, N>,
+) -> Outcome {
+    let settings = *solver.settings();
+    let clamp = settings.limits == LimitPolicy::Clamp;
+    let max_it = settings.max_iterations;
+    let budget = max_it.saturating_mul(1 + restarts);
+    let mut reports = 0usize;
+    let mut watch = |it: &Iteration<f64, N>| {
+        reports += 1;
+        assert!(reports <= budget + 1 + restarts, "more iterations reported than the budget {budget} allows");
+        assert!(it.attempt <= restarts && it.index <= max_it, "iteration {}/{} past the budget", it.attempt, it.index);
+        assert!(it.q.iter().all(|x| x.is_finite()), "a non-finite iterate {:?}", it.q);
+        if clamp {
+            assert!(chain.within_limits(&it.q), "iterate {:?} is outside the limits", it.q);
+        }
+    };
+    let result = solver.solve_observed(chain, target, seed, &mut watch);
+    let expect = expected(&settings, chain, target, seed);
+    let check_budget = |s: &Solution<f64, N>| {
+        assert!(s.iterations <= max_it, "{} iterations in one attempt, budget {max_it}", s.iterations);
+        assert!(s.total_iterations <= budget, "{} iterations in all, budget {budget}", s.total_iterations);
+        assert!(s.restarts <= restarts, "{} restarts, at most {restarts}", s.restarts);
+        assert_eq!(reports, s.total_iterations + s.restarts + 1, "reports != iterations + attempts");
+        assert!(s.q.iter().all(|x| x.is_finite()), "non-finite q {:?}", s.q);
+        if clamp {
+            assert!(chain.within_limits(&s.q), "q {:?} outside the limits", s.q);
+        }
+    };
+    match result {
+        Ok(sol) => {
+            assert_eq!(expect, Expected::Iterates, "solved although validation should refuse");
+            check_budget(&sol);
+            let (tp, tr) = (settings.position_tolerance, settings.orientation_tolerance);
+            assert!(sol.position_error <= tp && sol.orientation_error <= tr, "Ok with reported errors past tolerance");
+            let (ep, er) = task_errors(chain, target, &sol.q);
+            let w = target.weights();
+            let (wp, wr) = (w.fixed_rows::<3>(0).amax(), w.fixed_rows::<3>(3).amax());
+            let scale = 1.0 + target.position().coords.norm() + chain.reach_bound().unwrap_or(0.0);
+            let slack_p = 1e-9 * tp + 1e-12 * wp * scale;
+            let slack_r = 1e-9 * tr + 1e-12 * wr.max(wp);
+            assert!(
+                ep <= tp + slack_p && er <= tr + slack_r,
+                "Ok, but FK at q = {:?} misses the target by {ep:e} m, {er:e} rad (tolerances {tp:e}, {tr:e}; reported {:e}, {:e})",
+                sol.q,
+                sol.position_error,
+                sol.orientation_error
+            );
+            Outcome::Solved
+        }
+        Err(IkError::NotConverged { best }) => {
+            assert_eq!(expect, Expected::Iterates, "iterated although validation should refuse");
+            check_budget(&best);
+            Outcome::NotConverged
+        }
+        Err(e) => {
+            assert_eq!(reports, 0, "refused ({e}) after iterating");
+            let got = match e {
+                IkError::InvalidSettings(_) => Expected::InvalidSettings,
+                IkError::NonFiniteTarget => Expected::NonFiniteTarget,
+                IkError::InvalidWeights => Expected::InvalidWeights,
+                IkError::NonFiniteSeed { joint } => Expected::NonFiniteSeed(joint),
+                IkError::Unreachable { distance, reach } => {
+                    assert!(distance > reach, "unreachable at {distance} within reach {reach}");
+                    Expected::Unreachable
+                }
+                other => panic!("unexpected error {other:?}"),
+            };
+            assert_eq!(got, expect, "refused with {e}");
+            Outcome::Refused
+        }
+    }
+}
+
+/// The weights of a target as given (1 for a plain pose), for building weighted targets.
+pub fn weights_of(w: [f64; 6]) -> Vector6<f64> {
+    Vector6::from(w)
+}
+
+/// A limit's bounds, or `None` if continuous.
+pub fn bounds<T: Copy>(limits: Limits<T>) -> Option<(T, T)> {
+    match limits {
+        Limits::Continuous => None,
+        Limits::Bounded { lower, upper } => Some((lower, upper)),
+    }
+}

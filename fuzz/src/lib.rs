@@ -1,0 +1,33 @@
+//! The checks behind kin's fuzz targets.
+//!
+//! Each module has a `check(data: &[u8])` that turns arbitrary bytes into an input for one part of kin
+//! and asserts what must hold for it: a typed error, or a result with the documented properties. The
+//! libFuzzer targets in `fuzz_targets/` call these functions, and so does `tests/corpus.rs`, which
+//! replays the committed corpus on stable Rust (see docs/reliability.md, "Fuzzing").
+//!
+//! A check panics (with a message naming the property) exactly when kin breaks a promise; everything
+//! else, however odd the input, returns normally.
+
+pub mod chain_build;
+pub mod checks;
+pub mod ik_solve;
+pub mod num;
+pub mod robot_file;
+pub mod urdf_load;
+
+/// The names of the fuzz targets, as in `fuzz_targets/` and `corpus/`.
+pub const TARGETS: [&str; 4] = ["urdf_load", "robot_file", "chain_build", "ik_solve"];
+
+/// Runs the check of the named target on one input.
+///
+/// # Panics
+/// If the target name is unknown, or (as the target's check) if kin breaks a promise on this input.
+pub fn check(target: &str, data: &[u8]) {
+    match target {
+        "urdf_load" => urdf_load::check(data),
+        "robot_file" => robot_file::check(data),
+        "chain_build" => chain_build::check(data),
+        "ik_solve" => ik_solve::check(data),
+        other => panic!("unknown fuzz target {other}"),
+    }
+}
