@@ -55,11 +55,9 @@ fn settings(u: &mut Unstructured<'_>) -> Result<Settings> {
 fn solver<const N: usize>(u: &mut Unstructured<'_>, settings: Settings) -> Result<(Box<dyn IkSolver<f64, N>>, u8)> {
     let kind = u.arbitrary::<u8>()? % 4;
     let s: Box<dyn IkSolver<f64, N>> = match kind {
-        0 => Box::new(PseudoInverse {
-            settings,
-            step_scale: usually(u, 1.0)?,
-            singular_value_cutoff: usually(u, 1e-6)?,
-        }),
+        0 => {
+            Box::new(PseudoInverse { settings, step_scale: usually(u, 1.0)?, singular_value_cutoff: usually(u, 1e-6)? })
+        }
         1 => Box::new(DampedLeastSquares { settings, damping: Damping::Fixed { lambda: usually(u, 0.05)? } }),
         2 => Box::new(DampedLeastSquares {
             settings,

@@ -79,9 +79,10 @@ fn finite_numbers(file: &RobotFile) -> bool {
     };
     pose(&file.base)
         && pose(&file.tool)
-        && file.joints.iter().all(|j| {
-            [j.a, j.alpha, j.d, j.theta].iter().chain(j.limits.iter().flatten()).all(|x| x.is_finite())
-        })
+        && file
+            .joints
+            .iter()
+            .all(|j| [j.a, j.alpha, j.d, j.theta].iter().chain(j.limits.iter().flatten()).all(|x| x.is_finite()))
 }
 
 fn check_file(file: &RobotFile) {

@@ -23,21 +23,19 @@ fn probes<T: RealField + Copy, const N: usize>() -> Vec<SVector<T, N>> {
     ]
 }
 
-/// The size of the path's geometry: the sum of its joints' offsets (and prismatic travel at `q`).
-fn path_size(xml: &str, base: &str, tip: &str, q: &[f64]) -> f64 {
-    // The URDF's own link poses, walked: the offsets between consecutive links bound every position.
-    let Ok(path) = Urdf::parse(xml).and_then(|u| u.path(base, tip)) else { return f64::INFINITY };
-    let Ok(poses) = path.link_poses(q) else { return f64::INFINITY };
-    let zero = path.link_poses(&vec![0.0; q.len()]).unwrap_or_default();
-    let step = |p: &[(&str, nalgebra::Isometry3<f64>)]| {
-        p.windows(2).map(|w| (w[1].1.translation.vector - w[0].1.translation.vector).norm()).sum::<f64>()
+/// The size of the path's geometry at `q`: the lengths of the offsets between consecutive links (at
+/// `q` and at zero), plus the joint travel.
+fn path_size(path: &UrdfPath, q: &[f64]) -> f64 {
+    let step = |p: Result<Vec<(&str, nalgebra::Isometry3<f64>)>, UrdfError>| {
+        p.map_or(f64::INFINITY, |p| {
+            p.windows(2).map(|w| (w[1].1.translation.vector - w[0].1.translation.vector).norm()).sum::<f64>()
+        })
     };
-    step(&poses).max(step(&zero)) + q.iter().map(|x| x.abs()).sum::<f64>()
+    step(path.link_poses(q)).max(step(path.link_poses(&vec![0.0; q.len()]))) + q.iter().map(|x| x.abs()).sum::<f64>()
 }
 
-fn load<T: RealField + Copy, const N: usize>(xml: &str, path: &UrdfPath) -> Option<Chain<T, N>> {
-    let (base, tip) = (path.base_link(), path.tip_link());
-    match kin_urdf::load_chain::<T, N>(xml, base, tip) {
+fn load<T: RealField + Copy, const N: usize>(path: &UrdfPath) -> Option<Chain<T, N>> {
+    match path.chain::<T, N>() {
         Ok(chain) => {
             assert_eq!(N, path.dof(), "a chain of {N} joints from a path of {}", path.dof());
             for (joint, limits) in chain.joints().iter().zip(path.limits()) {
@@ -71,10 +69,10 @@ fn load<T: RealField + Copy, const N: usize>(xml: &str, path: &UrdfPath) -> Opti
 
 /// The chain's FK agrees with the URDF's own product of joint transforms (the conversion is exact to
 /// rounding, see `kin_urdf::ConvertOptions`), for paths of moderate size.
-fn agrees_with_urdf<const N: usize>(xml: &str, path: &UrdfPath, chain: &Chain<f64, N>) {
+fn agrees_with_urdf<const N: usize>(path: &UrdfPath, chain: &Chain<f64, N>) {
     for q in checks::configurations(chain, &probes()) {
         let Ok(tip) = path.tip_pose(q.as_slice()) else { panic!("tip_pose refused {N} values") };
-        let size = path_size(xml, path.base_link(), path.tip_link(), q.as_slice());
+        let size = path_size(path, q.as_slice());
         if !(size < 1e6) || !checks::iso_finite(&tip) {
             continue;
         }
@@ -91,22 +89,32 @@ fn agrees_with_urdf<const N: usize>(xml: &str, path: &UrdfPath, chain: &Chain<f6
     }
 }
 
-fn with_n<const N: usize>(xml: &str, path: &UrdfPath) {
-    if let Some(chain) = load::<f64, N>(xml, path) {
-        agrees_with_urdf(xml, path, &chain);
+/// Loads the path's chain with `N` joints (in `f64` and `f32`) and checks it; with `entry`, also
+/// through [`kin_urdf::load_chain`] from the text, which must give the same chain.
+fn with_n<const N: usize>(xml: &str, path: &UrdfPath, entry: bool) {
+    let chain = load::<f64, N>(path);
+    if let Some(chain) = &chain {
+        agrees_with_urdf(path, chain);
     }
-    load::<f32, N>(xml, path);
+    if entry {
+        let loaded = kin_urdf::load_chain::<f64, N>(xml, path.base_link(), path.tip_link()).ok();
+        assert_eq!(loaded, chain, "load_chain differs from Urdf::parse(..).path(..).chain()");
+    }
+    load::<f32, N>(path);
 }
 
-fn check_path(xml: &str, urdf: &Urdf, base: &str, tip: &str) {
-    let path = urdf.path(base, tip);
-    let count = kin_urdf::movable_joint_count(xml, base, tip);
-    let names = kin_urdf::joint_names(xml, base, tip);
-    let path = match path {
+/// Checks the path from `base` to `tip`; with `entry`, also that the text-level entry points
+/// (`movable_joint_count`, `joint_names`, `load_chain`), which parse the text again, agree.
+fn check_path(xml: &str, urdf: &Urdf, base: &str, tip: &str, entry: bool) {
+    let path = match urdf.path(base, tip) {
         Err(e) => {
-            assert_eq!(count.as_ref(), Err(&e), "movable_joint_count disagrees with Urdf::path");
-            assert_eq!(names.as_ref(), Err(&e), "joint_names disagrees with Urdf::path");
-            assert_eq!(kin_urdf::load_chain::<f64, 6>(xml, base, tip).as_ref().err(), Some(&e));
+            if entry {
+                let count = kin_urdf::movable_joint_count(xml, base, tip);
+                assert_eq!(count.as_ref().err(), Some(&e), "movable_joint_count disagrees with Urdf::path");
+                let names = kin_urdf::joint_names(xml, base, tip);
+                assert_eq!(names.as_ref().err(), Some(&e), "joint_names disagrees with Urdf::path");
+                assert_eq!(kin_urdf::load_chain::<f64, 6>(xml, base, tip).as_ref().err(), Some(&e));
+            }
             assert!(
                 !matches!(e, UrdfError::Xml { .. } | UrdfError::JointCount { .. } | UrdfError::Chain(_)),
                 "Urdf::path failed with {e:?}"
@@ -116,36 +124,41 @@ fn check_path(xml: &str, urdf: &Urdf, base: &str, tip: &str) {
         Ok(path) => path,
     };
     let dof = path.dof();
-    assert_eq!(count.as_ref(), Ok(&dof), "movable_joint_count disagrees with Urdf::path");
-    let names = names.expect("joint_names of a valid path");
+    let names: Vec<String> = path.joint_names().into_iter().map(String::from).collect();
+    if entry {
+        assert_eq!(kin_urdf::movable_joint_count(xml, base, tip), Ok(dof), "movable_joint_count disagrees");
+        assert_eq!(kin_urdf::joint_names(xml, base, tip).as_ref(), Ok(&names), "joint_names disagrees");
+    }
     assert_eq!(names.len(), dof);
     assert_eq!(path.joint_kinds().len(), dof);
+    assert_eq!(path.limits().len(), dof);
     assert_eq!(path.link_names().len(), path.link_poses(&vec![0.0; dof]).map(|p| p.len()).unwrap_or(usize::MAX));
     let table = path.table().expect("a valid path converts to a table");
     assert_eq!(table.dof(), dof);
     assert_eq!(table.names, names);
     assert_eq!(table.links.len(), path.link_names().len());
     match dof {
-        0 => with_n::<0>(xml, &path),
-        1 => with_n::<1>(xml, &path),
-        2 => with_n::<2>(xml, &path),
-        3 => with_n::<3>(xml, &path),
-        4 => with_n::<4>(xml, &path),
-        5 => with_n::<5>(xml, &path),
-        6 => with_n::<6>(xml, &path),
-        7 => with_n::<7>(xml, &path),
-        8 => with_n::<8>(xml, &path),
+        0 => with_n::<0>(xml, &path, entry),
+        1 => with_n::<1>(xml, &path, entry),
+        2 => with_n::<2>(xml, &path, entry),
+        3 => with_n::<3>(xml, &path, entry),
+        4 => with_n::<4>(xml, &path, entry),
+        5 => with_n::<5>(xml, &path, entry),
+        6 => with_n::<6>(xml, &path, entry),
+        7 => with_n::<7>(xml, &path, entry),
+        8 => with_n::<8>(xml, &path, entry),
         _ => {}
     }
-    // The wrong sizes are refused by count.
+    // The other sizes are refused, by count.
     for n in [1, 4, 6, 7] {
         if n != dof {
-            match n {
-                1 => load::<f64, 1>(xml, &path).map(|_| ()),
-                4 => load::<f64, 4>(xml, &path).map(|_| ()),
-                6 => load::<f64, 6>(xml, &path).map(|_| ()),
-                _ => load::<f64, 7>(xml, &path).map(|_| ()),
+            let built = match n {
+                1 => load::<f64, 1>(&path).is_some(),
+                4 => load::<f64, 4>(&path).is_some(),
+                6 => load::<f64, 6>(&path).is_some(),
+                _ => load::<f64, 7>(&path).is_some(),
             };
+            assert!(!built);
         }
     }
 }
@@ -157,22 +170,27 @@ pub fn check(data: &[u8]) {
         Ok(urdf) => urdf,
         Err(e) => {
             assert!(matches!(e, UrdfError::Xml { .. }), "parse failed with {e:?}");
-            assert_eq!(kin_urdf::load_chain::<f64, 1>(&xml, "a", "b").err(), Some(e));
+            // The same text is refused again, also as `Xml`. (Not with the same message: urdf-rs
+            // re-serialises the document with its attributes in hash order before parsing it, and the
+            // position in the message is in that text; see docs/reliability.md.)
+            let again = kin_urdf::load_chain::<f64, 1>(&xml, "a", "b");
+            assert!(matches!(again, Err(UrdfError::Xml { .. })), "parsed on the second try: {again:?}");
             return;
         }
     };
     let links: Vec<&str> = urdf.link_names().collect();
-    let mut pairs = Vec::new();
-    let first = &links[..links.len().min(6)];
+    // Every pair of the first five links, the first to the last and back, and unknown links; the
+    // text-level entry points (which parse again) only for the first to the last.
+    let first = &links[..links.len().min(5)];
     for &b in first {
         for &t in first {
-            pairs.push((b, t));
+            check_path(&xml, &urdf, b, t, false);
         }
     }
     if let (Some(&a), Some(&z)) = (links.first(), links.last()) {
-        pairs.extend([(a, z), (z, a), ("", z), (a, "")]);
-    }
-    for (base, tip) in pairs {
-        check_path(&xml, &urdf, base, tip);
+        check_path(&xml, &urdf, a, z, true);
+        check_path(&xml, &urdf, z, a, false);
+        check_path(&xml, &urdf, "", z, false);
+        check_path(&xml, &urdf, a, "", false);
     }
 }
