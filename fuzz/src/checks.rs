@@ -57,9 +57,13 @@ pub fn position_bound<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, 
     bound
 }
 
-/// Bitwise equality that also holds for NaN.
+/// Bitwise equality, with every NaN equal to every other (a NaN's sign and payload depend on the
+/// order of a commutative operation's operands, which the optimiser may swap).
 fn same<'a, T: RealField + Copy + 'a>(a: impl IntoIterator<Item = &'a T>, b: impl IntoIterator<Item = &'a T>) -> bool {
-    a.into_iter().zip(b).all(|(x, y)| f(*x).to_bits() == f(*y).to_bits())
+    a.into_iter().zip(b).all(|(x, y)| {
+        let (x, y) = (f(*x), f(*y));
+        (x.is_nan() && y.is_nan()) || x.to_bits() == y.to_bits()
+    })
 }
 
 /// Runs every kinematic query of the chain at `q` and checks what must hold:
@@ -92,7 +96,12 @@ pub fn kinematics<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, q: &
     assert!(same(j.iter(), j2.iter()), "jacobian() differs from fk_and_jacobian()");
     assert!(same(pj.iter(), j.fixed_rows::<3>(0).iter()), "position_jacobian() is not the Jacobian's top rows");
     assert!(same(pose.translation.vector.iter(), fkm.translation.vector.iter()), "fk_and_jacobian() pose differs");
-    assert!(same(pose.rotation.matrix().iter(), fkm.rotation.matrix().iter()), "fk_and_jacobian() rotation differs");
+    assert!(
+        same(pose.rotation.matrix().iter(), fkm.rotation.matrix().iter()),
+        "fk_and_jacobian() rotation {:?} differs from fk_matrix() {:?} at q = {q:?}, chain {chain:?}",
+        pose.rotation,
+        fkm.rotation
+    );
     assert!(same(fk.translation.vector.iter(), fkm.translation.vector.iter()), "fk() and fk_matrix() differ");
     // Known (reported in docs/reliability.md): `Limits::centre` computes `(lower + upper) / 2`, which
     // overflows to infinity when `|lower + upper|` exceeds `T::MAX`; the property is checked elsewhere.
