@@ -125,9 +125,14 @@ fn run<const N: usize>(u: &mut Unstructured<'_>, chain: &Chain<f64, N>) -> Resul
     })
 }
 
+/// Runs the check and tells how the solve ended (`None` if the input was too short to draw one).
+pub fn outcome(data: &[u8]) -> Option<Outcome> {
+    let mut u = Unstructured::new(data);
+    let panda = u.arbitrary::<bool>().ok()?;
+    if panda { run(&mut u, &kin_robots::panda::<f64>()) } else { run(&mut u, &kin_robots::excavator::<f64>()) }.ok()
+}
+
 /// The check of the `ik_solve` target.
 pub fn check(data: &[u8]) {
-    let mut u = Unstructured::new(data);
-    let Ok(panda) = u.arbitrary::<bool>() else { return };
-    let _ = if panda { run(&mut u, &kin_robots::panda::<f64>()) } else { run(&mut u, &kin_robots::excavator::<f64>()) };
+    let _ = outcome(data);
 }

@@ -8,6 +8,9 @@
 //! A check panics (with a message naming the property) exactly when kin breaks a promise; everything
 //! else, however odd the input, returns normally.
 
+// `!(x <= limit)` is meant: it is true for NaN, which must take the same branch as a number too large.
+#![allow(clippy::neg_cmp_op_on_partial_ord)]
+
 pub mod chain_build;
 pub mod checks;
 pub mod ik_solve;
