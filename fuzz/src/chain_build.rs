@@ -145,13 +145,27 @@ fn export_round_trip<const N: usize>(chain: &Chain<f64, N>, q: &SVector<f64, N>)
         assert!(!(bound < 1e100), "the export of a chain does not load back: {back:?}\n{xml}");
         return;
     };
-    if bound < 1e6 && q.iter().all(|x| x.abs() < 1e3) {
+    // Angles are compared only while `theta + q` keeps the joint value: an offset of 1e279 rad (which
+    // the chain accepts, being finite) absorbs any `q` in rounding, while the export writes the offset
+    // modulo a turn and the URDF turns by `q` after it.
+    let angles = chain.joints().iter().all(|j| j.theta().abs() < 1e3 && j.alpha().abs() < 1e3);
+    if bound < 1e6 && angles && q.iter().all(|x| x.abs() < 1e3) {
         let diff = (back.fk_matrix(q).to_homogeneous() - chain.fk_matrix(q).to_homogeneous()).abs();
         let dt = diff.fixed_view::<3, 1>(0, 3).max();
         let dr = diff.fixed_view::<3, 3>(0, 0).max();
         // The export writes rotations as rpy angles; the re-import converts the axes back to DH rows.
         let tol = 1e-9 * (1.0 + bound);
-        assert!(dt <= tol && dr <= 1e-9, "export round trip moves FK by {dt:e} m, {dr:e} at q = {q:?}\n{xml}");
+        if !(dt <= tol && dr <= 1e-9) {
+            // Which half is wrong: the URDF's own product of the exported joints against the chain.
+            let urdf = kin_urdf::Urdf::parse(&xml)
+                .and_then(|u| u.path("base_link", "tool"))
+                .and_then(|p| p.tip_pose(q.as_slice()));
+            let export_error = urdf.map(|t| (t.to_homogeneous() - chain.fk_matrix(q).to_homogeneous()).abs().max());
+            panic!(
+                "export round trip moves FK by {dt:e} m, {dr:e} at q = {q:?}; the exported URDF's own FK is off by \
+                 {export_error:?}\nchain {chain:?}\nback {back:?}\n{xml}"
+            );
+        }
     }
 }
 
