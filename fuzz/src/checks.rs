@@ -103,19 +103,8 @@ pub fn kinematics<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, q: &
         fkm.rotation
     );
     assert!(same(fk.translation.vector.iter(), fkm.translation.vector.iter()), "fk() and fk_matrix() differ");
-    // Known (reported in docs/reliability.md): `Limits::centre` computes `(lower + upper) / 2`, which
-    // overflows to infinity when `|lower + upper|` exceeds `T::MAX`; the property is checked elsewhere.
-    let centre_overflows = chain
-        .joints()
-        .iter()
-        .any(|j| bounds(j.limits()).is_some_and(|(lo, hi)| !(f(lo).abs() + f(hi).abs() <= max_of::<T>())));
-    if !centre_overflows {
-        assert!(
-            chain.within_limits(&centres),
-            "limit centres {centres:?} are outside the limits of {:?}",
-            chain.joints()
-        );
-    }
+    // Limit centres lie within the limits, whatever the (finite) limits (finding F1, fixed).
+    assert!(chain.within_limits(&centres), "limit centres {centres:?} are outside the limits of {:?}", chain.joints());
 
     let q_finite = q.iter().all(|x| x.is_finite());
     if !q_finite {
@@ -186,10 +175,8 @@ pub fn kinematics<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, q: &
 
     // J J^T's eigenvalues are at most N (4 b^2 + 1); their product of six must not overflow.
     let gram = (N as f64 * (4.0 * bound * bound + 1.0)).max(1.0);
-    // Known (reported in docs/reliability.md): in `f32`, nalgebra's symmetric eigen-decomposition of
-    // J J^T can return inf and NaN eigenvalues for a rank-deficient Jacobian of ordinary size, so
-    // `manipulability` can be inf; checked in `f64` only.
-    if 6.0 * gram.log10() < limit.log10() - 1.0 && eps < 1e-10 {
+    // Finite in f32 too since manipulability uses pivoted elimination (finding F2, fixed).
+    if 6.0 * gram.log10() < limit.log10() - 1.0 {
         assert!(m.is_finite() && m >= T::zero(), "manipulability {m:?} at q = {q:?}, J = {j:?}, chain {chain:?}");
     }
 }

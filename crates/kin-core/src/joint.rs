@@ -61,13 +61,14 @@ impl<T: RealField + Copy> Limits<T> {
         }
     }
 
-    /// The middle of the range, or `None` for a continuous joint. Finite for any finite limits (the
-    /// halves are added, so limits near the largest float do not overflow).
+    /// The middle of the range, or `None` for a continuous joint. Within the limits for any finite
+    /// limits (the halves are added, so limits near the largest float do not overflow, and the result is
+    /// clamped so that subnormal halves cannot round out of the range).
     pub fn centre(&self) -> Option<T> {
         let half = nalgebra::convert::<f64, T>(0.5);
         match *self {
             Limits::Continuous => None,
-            Limits::Bounded { lower, upper } => Some(lower * half + upper * half),
+            Limits::Bounded { lower, upper } => Some((lower * half + upper * half).max(lower).min(upper)),
         }
     }
 }

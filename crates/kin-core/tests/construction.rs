@@ -124,8 +124,10 @@ fn manipulability_vanishes_at_singularities() {
 
 #[test]
 fn limit_centres_do_not_overflow() {
-    let huge = Limits::Bounded { lower: f64::MAX * 0.9, upper: f64::MAX };
-    assert!(huge.centre().unwrap().is_finite());
+    for (lower, upper) in [(f64::MAX * 0.9, f64::MAX), (-f64::MAX, -f64::MAX), (1e308, 1.5e308), (5e-324, 5e-324)] {
+        let centre = Limits::Bounded { lower, upper }.centre().unwrap();
+        assert!((lower..=upper).contains(&centre), "centre {centre:e} of [{lower:e}, {upper:e}]");
+    }
     assert_eq!(Limits::Bounded { lower: -1.0, upper: 3.0 }.centre(), Some(1.0));
 }
 

@@ -23,7 +23,8 @@ use kin_core::KinError;
 /// - [`UrdfError::Chain`]: the converted parameters do not make a valid chain in the requested scalar
 ///   type (for example a length too large for `f32`).
 ///
-/// Retrying with the same input gives the same error.
+/// Retrying with the same input gives the same variant; only an [`UrdfError::Xml`] message's line and
+/// column may differ, since the `urdf-rs` parser reorders attributes in hash order before it parses.
 ///
 /// ```
 /// let xml = r#"<robot name="r"><link name="a"/><link name="b"/>

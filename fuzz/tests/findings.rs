@@ -1,13 +1,12 @@
-//! Bugs the fuzzers found in kin and that are not fixed yet (docs/reliability.md, "Fuzzing"). Each test
-//! asserts the correct behaviour and is ignored until the fix lands; then drop the `ignore`, move the
-//! input into the corpus, and remove the exclusion from `kin_fuzz::checks`.
+//! What the fuzzers found (docs/reliability.md, "Fuzzing"), as regression tests. F1 and F2 are fixed in
+//! kin-core; the last test shows F2's root in nalgebra, which kin no longer relies on for
+//! manipulability, and stays ignored while nalgebra behaves so.
 
 use kin_core::{Chain, Joint};
 use nalgebra::{SVector, Translation3, UnitQuaternion, Vector3};
 
-/// F1: `Limits::centre` is `(lower + upper) / 2`, which overflows for huge bounds.
+/// F1 (fixed): `Limits::centre` was `(lower + upper) / 2`, which overflowed for huge bounds.
 #[test]
-#[ignore = "F1: Limits::centre overflows (kin-core joint.rs)"]
 fn limit_centres_of_huge_bounds_are_within_them() {
     for (lower, upper) in [(-f64::MAX, -f64::MAX), (1e308, 1.5e308), (f64::MAX, f64::MAX)] {
         let chain: Chain<f64, 1> = Chain::new([Joint::revolute(0.0, 0.0, 0.0, 0.0).with_limits(lower, upper)]).unwrap();
@@ -16,10 +15,10 @@ fn limit_centres_of_huge_bounds_are_within_them() {
     }
 }
 
-/// F2: in `f32`, nalgebra's symmetric eigen-decomposition of `J J^T` gives inf and NaN eigenvalues for
-/// this rank-2 Jacobian of ordinary size (a mutated Puma 560 export, loaded by `urdf_load`).
+/// F2 (fixed: manipulability now uses pivoted elimination): in `f32`, nalgebra's symmetric
+/// eigen-decomposition of `J J^T` gives inf and NaN eigenvalues for this rank-2 Jacobian of ordinary
+/// size (a mutated Puma 560 export, loaded by `urdf_load`).
 #[test]
-#[ignore = "F2: f32 manipulability is inf (kin-core jacobian.rs, nalgebra SymmetricEigen)"]
 fn f32_manipulability_is_finite() {
     let chain: Chain<f32, 3> = Chain::new([
         Joint::revolute(0.0, -1.5707964, 0.0, 1.2881467e-17).with_limits(-0.7853982, 3.9269907),
