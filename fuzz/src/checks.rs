@@ -219,7 +219,10 @@ fn expected<const N: usize>(
         || settings.null_space.is_some_and(|ns| {
             !(ns.gain.is_finite() && ns.gain > 0.0 && ns.gain <= 1.0 && ns.tolerance.is_finite() && ns.tolerance > 0.0)
         })
-        || settings.max_step.is_some_and(|m| !(m.is_finite() && m > 0.0));
+        || settings.max_step.is_some_and(|m| !(m.is_finite() && m > 0.0))
+        || settings
+            .stall
+            .is_some_and(|st| st.window == 0 || !(st.ratio.is_finite() && st.ratio > 0.0 && st.ratio <= 1.0));
     if bad_settings {
         return Expected::InvalidSettings;
     }

@@ -10,7 +10,7 @@ use arbitrary::{Result, Unstructured};
 use kin_core::Chain;
 use kin_ik::{
     DampedLeastSquares, Damping, IkSolver, JacobianTranspose, LimitPolicy, NullSpace, Preferred, PseudoInverse,
-    Restarts, Settings, Target,
+    Restarts, Settings, Stall, Target,
 };
 use nalgebra::{Point3, SVector, Vector6};
 
@@ -48,6 +48,12 @@ fn settings(u: &mut Unstructured<'_>) -> Result<Settings> {
         limits: if u.ratio(1, 4)? { LimitPolicy::Ignore } else { LimitPolicy::Clamp },
         null_space,
         max_step: if u.arbitrary()? { Some(usually(u, 0.5)?) } else { None },
+        // Drawn last, so that the corpus found before stall detection existed decodes as it did.
+        stall: if u.ratio(1, 4)? {
+            Some(Stall { window: usize::from(u.arbitrary::<u8>()? % 6), ratio: usually(u, 0.25)? })
+        } else {
+            None
+        },
     })
 }
 

@@ -1,7 +1,8 @@
 //! `urdf_load`: arbitrary bytes as URDF text, loaded between links picked from the file, for several
 //! `N` and in `f64` and `f32`.
 //!
-//! Properties: parsing gives [`UrdfError::Xml`] or a model; a path between two of its links gives a
+//! Properties: parsing gives [`UrdfError::Xml`], [`UrdfError::TooLarge`], [`UrdfError::DuplicateLink`] or a
+//! model; a path between two of its links gives a
 //! typed error, the same from every entry point (`Urdf::path`, `load_chain`, `movable_joint_count`,
 //! `joint_names`); a path converts to a DH table; `load_chain::<_, N>` fails with `JointCount`
 //! exactly when `N` is not the path's joint count; and a loaded chain has the kinematic properties of
@@ -169,12 +170,21 @@ pub fn check(data: &[u8]) {
     let urdf = match Urdf::parse(&xml) {
         Ok(urdf) => urdf,
         Err(e) => {
-            assert!(matches!(e, UrdfError::Xml { .. }), "parse failed with {e:?}");
-            // The same text is refused again, also as `Xml`. (Not with the same message: urdf-rs
-            // re-serialises the document with its attributes in hash order before parsing it, and the
-            // position in the message is in that text; see docs/reliability.md.)
+            // Parsing refuses malformed text, over-long documents and repeated link names, nothing else.
+            assert!(
+                matches!(e, UrdfError::Xml { .. } | UrdfError::TooLarge { .. } | UrdfError::DuplicateLink { .. }),
+                "parse failed with {e:?}"
+            );
+            // The same text is refused again, with the same variant. (For `Xml`, not with the same
+            // message: urdf-rs re-serialises the document with its attributes in hash order before
+            // parsing it, and the position in the message is in that text; see docs/reliability.md.)
             let again = kin_urdf::load_chain::<f64, 1>(&xml, "a", "b");
-            assert!(matches!(again, Err(UrdfError::Xml { .. })), "parsed on the second try: {again:?}");
+            let same = match (&e, &again) {
+                (UrdfError::Xml { .. }, Err(UrdfError::Xml { .. })) => true,
+                (other, Err(second)) => other == second,
+                (_, Ok(_)) => false,
+            };
+            assert!(same, "refused with {e:?}, then {again:?}");
             return;
         }
     };
