@@ -76,9 +76,24 @@ impl<T: RealField + Copy, const N: usize, S: IkSolver<T, N> + ?Sized> IkSolver<T
     }
 }
 
-/// Implements [`IkSolver`] for a step rule with a `settings` field, through the shared driver.
+/// Implements [`IkSolver`] for a step rule with a `settings` field, through the shared driver, and
+/// gives it the inherent `settings` and `with_settings`.
 macro_rules! driven_solver {
-    ($ty:ty) => {
+    ($ty:ident) => {
+        impl $ty {
+            /// The same solver with other settings.
+            pub fn with_settings(mut self, settings: $crate::Settings) -> Self {
+                self.settings = settings;
+                self
+            }
+
+            /// The settings it iterates with (also [`IkSolver::settings`](crate::IkSolver::settings),
+            /// which needs the scalar and `N` spelled out when called on the concrete type).
+            pub fn settings(&self) -> &$crate::Settings {
+                &self.settings
+            }
+        }
+
         impl<T: nalgebra::RealField + Copy, const N: usize> $crate::IkSolver<T, N> for $ty {
             fn solve_observed(
                 &self,

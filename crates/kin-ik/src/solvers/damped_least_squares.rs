@@ -66,11 +66,6 @@ impl Default for DampedLeastSquares {
 }
 
 impl DampedLeastSquares {
-    /// The same solver with other settings.
-    pub fn with_settings(self, settings: Settings) -> Self {
-        DampedLeastSquares { settings, ..self }
-    }
-
     /// The configuration to wrap in [`Restarts`](crate::Restarts): adaptive damping with `mu_min` 0.1
     /// (longer steps far from a solution) and [`Stall`](crate::Stall) detection, so that an attempt
     /// heading nowhere hands over to a restart after a few steps instead of spending its whole budget.
@@ -93,12 +88,6 @@ impl DampedLeastSquares {
             settings: Settings { stall: Some(crate::Stall::default()), ..Settings::default() },
             damping: Damping::Adaptive { mu_min: 0.1, bias: 1e-6 },
         }
-    }
-
-    /// The settings it iterates with (also [`IkSolver::settings`](crate::IkSolver::settings), which
-    /// needs the scalar and `N` spelled out when called on the concrete type).
-    pub fn settings(&self) -> &Settings {
-        &self.settings
     }
 }
 

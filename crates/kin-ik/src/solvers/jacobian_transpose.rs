@@ -37,19 +37,6 @@ impl Default for JacobianTranspose {
     }
 }
 
-impl JacobianTranspose {
-    /// The same solver with other settings.
-    pub fn with_settings(self, settings: Settings) -> Self {
-        JacobianTranspose { settings }
-    }
-
-    /// The settings it iterates with (also [`IkSolver::settings`](crate::IkSolver::settings), which
-    /// needs the scalar and `N` spelled out when called on the concrete type).
-    pub fn settings(&self) -> &Settings {
-        &self.settings
-    }
-}
-
 impl StepRule for JacobianTranspose {
     fn step<T: RealField + Copy, const N: usize>(
         &self,

@@ -50,19 +50,6 @@ impl Default for PseudoInverse {
     }
 }
 
-impl PseudoInverse {
-    /// The same solver with other settings.
-    pub fn with_settings(self, settings: Settings) -> Self {
-        PseudoInverse { settings, ..self }
-    }
-
-    /// The settings it iterates with (also [`IkSolver::settings`](crate::IkSolver::settings), which
-    /// needs the scalar and `N` spelled out when called on the concrete type).
-    pub fn settings(&self) -> &Settings {
-        &self.settings
-    }
-}
-
 impl StepRule for PseudoInverse {
     fn step<T: RealField + Copy, const N: usize>(
         &self,
