@@ -1,33 +1,9 @@
 //! IK works on chains imported from URDF: damped least squares with restarts solves the xArm7 and the
 //! Kinova Jaco 2 (j2s6s200) on random reachable poses at least 99 % of the time.
 
-use kin::core::{Chain, Limits};
+use kin::core::{Chain, strategies::configuration};
 use kin::ik::{DampedLeastSquares, IkSolver, Restarts, Settings, Target};
-use kin::nalgebra::SVector;
-
-/// SplitMix64, for reproducible random configurations.
-struct Rng(u64);
-
-impl Rng {
-    fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-fn random_q<const N: usize>(chain: &Chain<f64, N>, rng: &mut Rng) -> SVector<f64, N> {
-    SVector::from_fn(|i, _| {
-        let u = rng.next_f64();
-        match chain.joints()[i].limits() {
-            Limits::Bounded { lower, upper } => lower + (upper - lower) * u,
-            Limits::Continuous => std::f64::consts::PI * (2.0 * u - 1.0),
-        }
-    })
-}
+use proptest::strategy::{Strategy, ValueTree};
 
 /// Solves `targets` random reachable poses from the limits' centres; returns the success rate.
 fn success_rate<const N: usize>(file: &str, base: &str, tip: &str, targets: usize) -> f64 {
@@ -36,10 +12,12 @@ fn success_rate<const N: usize>(file: &str, base: &str, tip: &str, targets: usiz
     let chain: Chain<f64, N> = kin::urdf::load_chain(&xml, base, tip).unwrap();
     let settings = Settings::default();
     let solver = Restarts::new(DampedLeastSquares::default()).with_restarts(20).with_seed(7);
-    let mut rng = Rng(20_261_214);
+    // Reproducible configurations within the limits (continuous joints in [-pi, pi]).
+    let mut runner = proptest::test_runner::TestRunner::deterministic();
+    let strategy = configuration(&chain);
     let mut solved = 0;
     for _ in 0..targets {
-        let goal = chain.fk(&random_q(&chain, &mut rng));
+        let goal = chain.fk(&strategy.new_tree(&mut runner).unwrap().current());
         let seed = chain.limit_centres();
         if let Ok(sol) = solver.solve(&chain, &Target::Pose(goal), &seed) {
             // Judged by the pose reached, not by the joints.

@@ -48,8 +48,8 @@ impl SplitMix64 {
     }
 }
 
-/// `count` configurations within `chain`'s limits (continuous joints in `[-pi, pi]`), from a fixed
-/// linear congruential sequence so that every run measures the same inputs.
+/// `count` configurations within `chain`'s limits (continuous joints in `[-pi, pi]`), drawn by
+/// [`random_configuration`] from a fixed [`SplitMix64`] seed, so that every run measures the same inputs.
 ///
 /// ```
 /// let panda = kin_robots::panda::<f64>();
@@ -57,22 +57,8 @@ impl SplitMix64 {
 /// assert!(qs.iter().all(|q| panda.within_limits(q)));
 /// ```
 pub fn configurations<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, count: usize) -> Vec<SVector<T, N>> {
-    let mut state: u64 = 0x9E37_79B9_7F4A_7C15;
-    let mut next = move || {
-        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
-    (0..count)
-        .map(|_| {
-            SVector::from_fn(|i, _| {
-                let (lo, hi) = match chain.joints()[i].limits() {
-                    Limits::Bounded { lower, upper } => (lower, upper),
-                    Limits::Continuous => (-T::pi(), T::pi()),
-                };
-                lo + (hi - lo) * nalgebra::convert::<f64, T>(next())
-            })
-        })
-        .collect()
+    let mut rng = SplitMix64::new(0x9E37_79B9_7F4A_7C15);
+    (0..count).map(|_| random_configuration(chain, &mut rng)).collect()
 }
 
 /// A configuration drawn uniformly within `chain`'s limits (continuous joints in `[-pi, pi]`).
@@ -82,12 +68,15 @@ pub fn configurations<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, 
 /// let mut rng = kin_bench::SplitMix64::new(1);
 /// assert!(ur5.within_limits(&kin_bench::random_configuration(&ur5, &mut rng)));
 /// ```
-pub fn random_configuration<const N: usize>(chain: &Chain<f64, N>, rng: &mut SplitMix64) -> SVector<f64, N> {
+pub fn random_configuration<T: RealField + Copy, const N: usize>(
+    chain: &Chain<T, N>,
+    rng: &mut SplitMix64,
+) -> SVector<T, N> {
     SVector::from_fn(|i, _| {
         let (lo, hi) = match chain.joints()[i].limits() {
             Limits::Bounded { lower, upper } => (lower, upper),
-            Limits::Continuous => (-std::f64::consts::PI, std::f64::consts::PI),
+            Limits::Continuous => (-T::pi(), T::pi()),
         };
-        (lo + (hi - lo) * rng.next_f64()).min(hi)
+        (lo + (hi - lo) * nalgebra::convert::<f64, T>(rng.next_f64())).min(hi)
     })
 }
