@@ -321,10 +321,11 @@ fn skeleton(arm: &Chain<f64, 4>, q: &Vector4<f64>) -> Vec<Vector3<f64>> {
     points
 }
 
-/// A range around `lo..hi` widened so that `pixels` give equal scale with the other axis.
-fn padded(lo: f64, hi: f64, centre_span: f64) -> std::ops::Range<f64> {
+/// The range `span` long centred on the middle of `lo..hi`: both axes of a square plot get the same
+/// span, so they have the same scale.
+fn padded(lo: f64, hi: f64, span: f64) -> std::ops::Range<f64> {
     let mid = (lo + hi) / 2.0;
-    (mid - centre_span / 2.0)..(mid + centre_span / 2.0)
+    (mid - span / 2.0)..(mid + span / 2.0)
 }
 
 fn draw_pose(path: &Path, arm: &Chain<f64, 4>, q: &Vector4<f64>) -> Result<(), Box<dyn Error>> {
