@@ -1,8 +1,10 @@
 //! The error type of chain construction.
 
-/// Why a [`Chain`](crate::Chain) could not be built.
+/// Why a [`Chain`](crate::Chain) could not be built, or why a call with run-time lengths was refused.
 ///
-/// Chains are validated once, when they are built; kinematics on a built chain cannot fail.
+/// Chains are validated once, when they are built; kinematics on a built chain cannot fail, except
+/// that a call taking slices (joint values, output buffers) refuses a slice of the wrong length with
+/// [`KinError::LengthMismatch`].
 /// Joint indices are zero-based, in chain order (the index of the joint's value in `q`).
 ///
 /// # When this occurs / how to handle it
@@ -52,5 +54,15 @@ pub enum KinError {
     NonFiniteTransform {
         /// `"base"` or `"tool"`.
         transform: &'static str,
+    },
+    /// A slice (joint values, an output buffer) or a chain has another length than the call needs.
+    #[error("{what}: expected {expected} values, found {found}")]
+    LengthMismatch {
+        /// What has the wrong length, e.g. `"q"`, `"seed"`, `"out"` or `"joints"`.
+        what: &'static str,
+        /// The length the call needs (usually the chain's number of joints).
+        expected: usize,
+        /// The length given.
+        found: usize,
     },
 }

@@ -1,6 +1,9 @@
 //! What a solve returns, and what it reports at every iteration.
 
+use kin_core::Chain;
 use nalgebra::{IsometryMatrix3, RealField, SVector};
+
+use crate::Target;
 
 /// A solved configuration and how it was reached.
 ///
@@ -24,6 +27,36 @@ pub struct Solution<T, const N: usize> {
     pub total_iterations: usize,
     /// Attempts after the first (0 without restarts).
     pub restarts: usize,
+}
+
+impl<T: RealField + Copy, const N: usize> Solution<T, N> {
+    /// The solution `q` would be for `target`: its tool pose and errors, with no iterations and no
+    /// restarts. For solvers that do not iterate (closed forms) and for judging a configuration found
+    /// elsewhere; a non-finite `q` gives non-finite errors.
+    ///
+    /// ```
+    /// use kin_ik::{Solution, Target};
+    /// use nalgebra::{Point3, Vector4};
+    ///
+    /// let arm = kin_robots::excavator::<f64>();
+    /// let q = Vector4::new(0.0, -0.8, 0.8, 0.0);
+    /// let tip = Point3::from(arm.fk(&q).translation.vector);
+    /// let sol = Solution::evaluate(&arm, &Target::Position(tip), q);
+    /// assert!(sol.position_error < 1e-12 && sol.iterations == 0);
+    /// ```
+    pub fn evaluate(chain: &Chain<T, N>, target: &Target<T>, q: SVector<T, N>) -> Self {
+        let pose = chain.fk_matrix(&q);
+        let e = target.error(&pose).component_mul(&target.weights());
+        Solution {
+            q,
+            pose,
+            position_error: e.fixed_rows::<3>(0).norm(),
+            orientation_error: e.fixed_rows::<3>(3).norm(),
+            iterations: 0,
+            total_iterations: 0,
+            restarts: 0,
+        }
+    }
 }
 
 impl<T: RealField + Copy, const N: usize> PartialEq for Solution<T, N> {
