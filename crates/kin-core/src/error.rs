@@ -65,4 +65,11 @@ pub enum KinError {
         /// The length given.
         found: usize,
     },
+    /// A chain sized at run time ([`DynChain`](crate::DynChain)) was asked for no joints or more than
+    /// [`MAX_DOF`](crate::MAX_DOF).
+    #[error("{found} joints: a chain sized at run time has 1 to 12 joints")]
+    UnsupportedDof {
+        /// The number of joints given.
+        found: usize,
+    },
 }

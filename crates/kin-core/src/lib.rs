@@ -4,6 +4,8 @@
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
 mod chain;
+#[cfg(feature = "std")]
+mod dyn_chain;
 mod error;
 mod jacobian;
 mod joint;
@@ -14,6 +16,8 @@ pub mod robot_file;
 pub mod strategies;
 
 pub use chain::Chain;
+#[cfg(feature = "std")]
+pub use dyn_chain::{DynChain, MAX_DOF};
 pub use error::KinError;
 pub use joint::{Joint, JointKind, Limits};
 
