@@ -4,6 +4,7 @@
 
 pub mod batch;
 mod driver;
+mod dynamic;
 mod error;
 mod linalg;
 mod quintic;
@@ -15,6 +16,7 @@ mod solvers;
 mod target;
 mod trajectory;
 
+pub use dynamic::{DynIkError, DynIkSolver, DynSolution, SolverConfig, SolverKind, UnknownSolver};
 pub use error::IkError;
 pub use quintic::{InvalidQuintic, JointSample, Quintic};
 pub use restarts::Restarts;
