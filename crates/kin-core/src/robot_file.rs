@@ -39,7 +39,7 @@ use std::vec::Vec;
 use nalgebra::{Isometry3, Quaternion, RealField, Translation3, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 
-use crate::{Chain, Joint, JointKind, KinError, Limits};
+use crate::{Chain, DynChain, Joint, JointKind, KinError, Limits, with_chain, with_dof};
 
 /// The value of the `format` key this version writes and reads.
 pub const FORMAT: &str = "kin-robot/1";
@@ -376,6 +376,45 @@ impl RobotFile {
         let base = nalgebra::convert::<Isometry3<f64>, Isometry3<T>>(self.base.to_isometry("base")?);
         let tool = nalgebra::convert::<Isometry3<f64>, Isometry3<T>>(self.tool.to_isometry("tool")?);
         Ok(Chain::new(joints)?.try_with_base(base)?.try_with_tool(tool)?)
+    }
+
+    /// The file of a chain sized at run time, with one name per joint.
+    ///
+    /// # Errors
+    /// [`RobotFileError::Chain`] with [`KinError::LengthMismatch`] (`"joint_names"`) unless there is one
+    /// name per joint.
+    ///
+    /// ```
+    /// use kin_core::{DynChain, Joint, robot_file::RobotFile};
+    ///
+    /// let arm = DynChain::new(&[Joint::revolute(0.0, 0.0, 0.5, 0.0), Joint::revolute(1.0, 0.0, 0.0, 0.0)])?;
+    /// let file = RobotFile::from_dyn_chain(&arm, "two-link", &["shoulder", "elbow"])?;
+    /// assert_eq!(file.to_dyn_chain::<f64>()?, arm);
+    /// assert!(RobotFile::from_dyn_chain(&arm, "two-link", &["shoulder"]).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn from_dyn_chain<T: RealField + Copy>(
+        chain: &DynChain<T>,
+        name: &str,
+        joint_names: &[&str],
+    ) -> Result<Self, RobotFileError> {
+        let mismatch =
+            KinError::LengthMismatch { what: "joint_names", expected: chain.dof(), found: joint_names.len() };
+        with_chain!(chain, c => match joint_names.try_into() {
+            Ok(names) => Ok(RobotFile::from_chain(c, name, names)),
+            Err(_) => Err(RobotFileError::Chain(mismatch)),
+        })
+    }
+
+    /// The chain of the file sized at run time: [`RobotFile::to_chain`] with `N` the file's number of
+    /// joints.
+    ///
+    /// # Errors
+    /// As [`RobotFile::to_chain`], and [`RobotFileError::Chain`] with [`KinError::UnsupportedDof`] for a
+    /// file with no joints or more than [`MAX_DOF`](crate::MAX_DOF).
+    pub fn to_dyn_chain<T: RealField + Copy>(&self) -> Result<DynChain<T>, RobotFileError> {
+        with_dof!(self.dof(), N => self.to_chain::<T, N>().map(DynChain::from),
+            _ => Err(RobotFileError::Chain(KinError::UnsupportedDof { found: self.dof() })))
     }
 
     fn check_format(&self) -> Result<(), RobotFileError> {

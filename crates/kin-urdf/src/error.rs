@@ -20,6 +20,8 @@ use kin_core::KinError;
 /// - [`UrdfError::NonFinite`], [`UrdfError::ZeroAxis`], [`UrdfError::InvertedLimits`],
 ///   [`UrdfError::MultipleParents`], [`UrdfError::KinematicLoop`], [`UrdfError::DuplicateLink`],
 ///   [`UrdfError::DanglingJoint`]: the file is invalid URDF.
+/// - [`UrdfError::NotSerial`]: [`Urdf::path_or_serial`](crate::Urdf::path_or_serial) was left to find an
+///   end of a robot that branches; the error lists its roots and leaves, among which to choose a base and tip.
 /// - [`UrdfError::Chain`]: the converted parameters do not make a valid chain in the requested scalar
 ///   type (for example a length too large for `f32`).
 ///
@@ -153,6 +155,16 @@ pub enum UrdfError {
         lower: f64,
         /// The upper limit in the file.
         upper: f64,
+    },
+    /// The robot is not one serial chain, so a path needs its base and tip links named: it has more
+    /// than one root (a link that is no joint's child) or more than one leaf (a link that is no
+    /// joint's parent).
+    #[error("the robot is not a single serial chain (roots: {}; leaves: {}): name the base and tip links", roots.join(", "), leaves.join(", "))]
+    NotSerial {
+        /// The links that are no joint's child, in file order.
+        roots: Vec<String>,
+        /// The links that are no joint's parent, in file order.
+        leaves: Vec<String>,
     },
     /// The converted table is not a valid chain in the requested scalar type.
     #[error("the converted chain is invalid: {0}")]

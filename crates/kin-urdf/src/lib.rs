@@ -3,6 +3,7 @@
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
 mod convert;
+mod dyn_chain;
 mod error;
 mod export;
 mod model;
@@ -12,7 +13,7 @@ pub use error::UrdfError;
 pub use export::{ExportNames, to_urdf, to_urdf_named};
 pub use model::{Urdf, UrdfPath};
 
-use kin_core::Chain;
+use kin_core::{Chain, DynChain};
 use nalgebra::RealField;
 
 /// Loads the serial chain from link `base` to link `tip` of a URDF document.
@@ -53,6 +54,33 @@ pub fn load_chain<T: RealField + Copy, const N: usize>(
     tip: &str,
 ) -> Result<Chain<T, N>, UrdfError> {
     Urdf::parse(xml)?.path(base, tip)?.chain()
+}
+
+/// Loads the serial chain from link `base` to link `tip` of a URDF document, sized at run time: the
+/// number of joints is the path's, so the caller needs no `N`. The same chain, joint order and
+/// conventions as [`load_chain`]. Leave out `base` to start at the tree's root and `tip` to end at its
+/// only leaf ([`Urdf::path_or_serial`]): both out, the whole robot when it is one unbranched chain.
+///
+/// # Errors
+/// As [`load_chain`]; [`UrdfError::Chain`] with
+/// [`KinError::UnsupportedDof`](kin_core::KinError::UnsupportedDof) for a path with no movable joint or
+/// more than 12. With an end left out, as [`Urdf::path_or_serial`].
+///
+/// ```
+/// let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/urdf/panda.urdf"))?;
+/// let chain: kin_core::DynChain<f64> = kin_urdf::load_dyn_chain(&xml, Some("panda_link0"), Some("panda_hand_tcp"))?;
+/// assert_eq!(chain.dof(), 7);
+/// let xarm = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/urdf/xarm7.urdf"))?;
+/// assert_eq!(kin_urdf::load_dyn_chain::<f64>(&xarm, None, None)?.dof(), 7); // one unbranched chain
+/// assert!(kin_urdf::load_dyn_chain::<f64>(&xml, None, None).is_err()); // the Panda's hand branches
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn load_dyn_chain<T: RealField + Copy>(
+    xml: &str,
+    base: Option<&str>,
+    tip: Option<&str>,
+) -> Result<DynChain<T>, UrdfError> {
+    Urdf::parse(xml)?.path_or_serial(base, tip)?.table()?.to_dyn_chain()
 }
 
 /// Loads the modified-DH table (run-time size, with names) from link `base` to link `tip`.

@@ -182,6 +182,18 @@ impl Urdf {
         self.links.iter().map(String::as_str)
     }
 
+    /// The links that are no joint's child, in file order: the tree's root (one, in a valid URDF).
+    pub fn roots(&self) -> Vec<&str> {
+        self.links.iter().filter(|l| !self.parents.contains_key(*l)).map(String::as_str).collect()
+    }
+
+    /// The links that are no joint's parent, in file order: the tree's leaves (tool flanges, fingers,
+    /// sensors).
+    pub fn leaves(&self) -> Vec<&str> {
+        let parents: HashSet<&str> = self.joints.iter().map(|j| j.parent.as_str()).collect();
+        self.links.iter().filter(|l| !parents.contains(l.as_str())).map(String::as_str).collect()
+    }
+
     /// The serial path from `base` down to `tip`.
     ///
     /// # Errors
