@@ -11,3 +11,6 @@ pub use kin_robots as robots;
 pub use kin_urdf as urdf;
 
 pub use kin_core::nalgebra;
+
+mod robot;
+pub use robot::{LoadError, Robot};

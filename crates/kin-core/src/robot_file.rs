@@ -250,6 +250,21 @@ mod kind_serde {
     }
 }
 
+/// A TOML error as one line: its message and where it is (`toml`'s own rendering draws the line
+/// with a caret over several lines).
+fn one_line(e: &toml::de::Error, text: &str) -> String {
+    let message = e.message().trim();
+    match e.span() {
+        Some(span) => {
+            let before = text.get(..span.start).unwrap_or(text);
+            let line = before.matches('\n').count() + 1;
+            let column = before.len() - before.rfind('\n').map_or(0, |i| i + 1) + 1;
+            format!("{message} at line {line}, column {column}")
+        }
+        None => message.to_string(),
+    }
+}
+
 fn default_format() -> String {
     FORMAT.to_string()
 }
@@ -427,7 +442,7 @@ impl RobotFile {
     /// [`RobotFileError::Toml`] for invalid TOML, unknown keys or missing fields;
     /// [`RobotFileError::Format`] for an unknown `format`.
     pub fn from_toml(text: &str) -> Result<Self, RobotFileError> {
-        let file: RobotFile = toml::from_str(text).map_err(|e| RobotFileError::Toml { message: e.to_string() })?;
+        let file: RobotFile = toml::from_str(text).map_err(|e| RobotFileError::Toml { message: one_line(&e, text) })?;
         file.check_format()?;
         Ok(file)
     }

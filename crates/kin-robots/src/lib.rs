@@ -201,3 +201,25 @@ pub fn stanford<T: RealField + Copy>() -> Chain<T, 6> {
         [0.0; 3],
     )
 }
+
+/// The names of the robots above, as their robot files and the `kin` command line call them.
+pub const NAMES: [&str; 5] = ["excavator", "panda", "ur5", "puma560", "stanford"];
+
+/// The robot file (TOML, `docs/robot-files.md`) of the robot called `name` (one of [`NAMES`]): the
+/// same chain as its constructor, with its joints' names. `None` for another name.
+///
+/// ```
+/// let text = kin_robots::robot_file("panda").unwrap();
+/// assert!(text.contains("name = \"panda_joint1\""));
+/// assert!(kin_robots::robot_file("kuka").is_none());
+/// ```
+pub fn robot_file(name: &str) -> Option<&'static str> {
+    Some(match name {
+        "excavator" => include_str!("../robots/excavator.toml"),
+        "panda" => include_str!("../robots/panda.toml"),
+        "ur5" => include_str!("../robots/ur5.toml"),
+        "puma560" => include_str!("../robots/puma560.toml"),
+        "stanford" => include_str!("../robots/stanford.toml"),
+        _ => return None,
+    })
+}

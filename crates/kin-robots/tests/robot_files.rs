@@ -74,3 +74,12 @@ fn puma560() {
 fn stanford() {
     check("stanford", &kin_robots::stanford(), ["joint1", "joint2", "joint3", "joint4", "joint5", "joint6"]);
 }
+
+#[test]
+fn robot_file_serves_every_name() {
+    for name in kin_robots::NAMES {
+        let path = format!("{}/robots/{name}.toml", env!("CARGO_MANIFEST_DIR"));
+        assert_eq!(kin_robots::robot_file(name), Some(std::fs::read_to_string(&path).unwrap().as_str()), "{name}");
+    }
+    assert_eq!(kin_robots::robot_file("kuka"), None);
+}

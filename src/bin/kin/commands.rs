@@ -1,0 +1,218 @@
+//! What each verb does: load the robot, parse the numbers, call the kin crates, print.
+
+use kin::Robot;
+use kin::core::{JointKind, Limits};
+use kin::ik::{DynIkError, DynSolution, SolverConfig, Target};
+use kin::nalgebra::{Isometry3, Matrix4, Point3, Quaternion, Translation3, UnitQuaternion};
+use serde_json::{Value, json};
+
+use crate::Failure;
+use crate::args::{Cli, Command, Format, IkArgs, RobotArgs};
+
+/// Runs one command.
+pub fn run(cli: Cli) -> Result<(), Failure> {
+    match cli.command {
+        Command::Inspect { robot } => inspect(&robot),
+        Command::Fk { robot, q } => fk(&robot, &q),
+        Command::Jacobian { robot, q } => jacobian(&robot, &q),
+        Command::Ik(args) => ik(&args),
+        Command::Convert { robot, to, output } => convert(&robot, to, output.as_deref()),
+    }
+}
+
+fn load(args: &RobotArgs) -> Result<Robot, Failure> {
+    Ok(Robot::load(&args.robot, args.base.as_deref(), args.tip.as_deref())?)
+}
+
+/// A comma-separated list of finite numbers, named `what` in errors.
+fn numbers(what: &str, text: &str) -> Result<Vec<f64>, Failure> {
+    text.split(',')
+        .map(|item| {
+            let item = item.trim();
+            match item.parse::<f64>() {
+                Ok(x) if x.is_finite() => Ok(x),
+                Ok(_) => Err(Failure::BadInput(format!("{what}: `{item}` is not a finite number"))),
+                Err(_) => Err(Failure::BadInput(format!("{what}: `{item}` is not a number"))),
+            }
+        })
+        .collect()
+}
+
+/// `numbers` with exactly `n` of them.
+fn exactly(what: &str, text: &str, n: usize, unit: &str) -> Result<Vec<f64>, Failure> {
+    let values = numbers(what, text)?;
+    if values.len() == n {
+        Ok(values)
+    } else {
+        Err(Failure::BadInput(format!("{what}: expected {n} {unit}, found {}", values.len())))
+    }
+}
+
+fn joint_values(what: &str, text: &str, robot: &Robot) -> Result<Vec<f64>, Failure> {
+    exactly(what, text, robot.chain().dof(), "joint values (one per joint)")
+}
+
+/// A homogeneous matrix as rows of numbers.
+fn rows(m: &Matrix4<f64>) -> Vec<Vec<f64>> {
+    (0..4).map(|r| (0..4).map(|c| m[(r, c)]).collect()).collect()
+}
+
+fn print_json(value: &Value) {
+    println!("{value}");
+}
+
+fn print_matrix(m: &[Vec<f64>], labels: Option<&[&str]>) {
+    for (r, row) in m.iter().enumerate() {
+        let cells: Vec<String> =
+            row.iter().map(|x| format!("{:>10.6}", if x.abs() < 5e-7 { 0.0 } else { *x })).collect();
+        match labels {
+            Some(l) => println!("{:>3} {}", l[r], cells.join(" ")),
+            None => println!("{}", cells.join(" ")),
+        }
+    }
+}
+
+fn inspect(args: &RobotArgs) -> Result<(), Failure> {
+    let robot = load(args)?;
+    if !args.json {
+        print!("{robot}");
+        return Ok(());
+    }
+    let chain = robot.chain();
+    let joints: Vec<Value> = chain
+        .joints()
+        .iter()
+        .zip(robot.joint_names())
+        .map(|(j, name)| {
+            let (lower, upper) = match j.limits() {
+                Limits::Bounded { lower, upper } => (json!(lower), json!(upper)),
+                Limits::Continuous => (Value::Null, Value::Null),
+            };
+            let kind = match j.kind() {
+                JointKind::Revolute => "revolute",
+                JointKind::Prismatic => "prismatic",
+            };
+            json!({
+                "name": name, "kind": kind, "a": j.a(), "alpha": j.alpha(), "d": j.d(), "theta": j.theta(),
+                "lower": lower, "upper": upper,
+            })
+        })
+        .collect();
+    print_json(&json!({
+        "name": robot.name(),
+        "dof": chain.dof(),
+        "joints": joints,
+        "base": rows(&chain.base().to_homogeneous()),
+        "tool": rows(&chain.tool().to_homogeneous()),
+    }));
+    Ok(())
+}
+
+fn fk(args: &RobotArgs, q: &str) -> Result<(), Failure> {
+    let robot = load(args)?;
+    let q = joint_values("--q", q, &robot)?;
+    let pose = robot.chain().fk_matrix(&q)?;
+    let m = rows(&pose.to_homogeneous());
+    if args.json {
+        print_json(&json!({ "pose": m }));
+    } else {
+        println!("tool pose (4x4, row-major, metres):");
+        print_matrix(&m, None);
+        let t = pose.translation.vector;
+        let r = UnitQuaternion::from_rotation_matrix(&pose.rotation);
+        println!("position (x, y, z) = ({:.6}, {:.6}, {:.6}) m", t.x, t.y, t.z);
+        println!("quaternion (qx, qy, qz, qw) = ({:.6}, {:.6}, {:.6}, {:.6})", r.i, r.j, r.k, r.w);
+    }
+    Ok(())
+}
+
+fn jacobian(args: &RobotArgs, q: &str) -> Result<(), Failure> {
+    let robot = load(args)?;
+    let q = joint_values("--q", q, &robot)?;
+    let j = robot.chain().jacobian(&q)?;
+    let m: Vec<Vec<f64>> = (0..6).map(|r| j.row(r).iter().copied().collect()).collect();
+    if args.json {
+        print_json(&json!({ "jacobian": m }));
+    } else {
+        println!("world-frame geometric Jacobian (6x{}), columns q1..q{}:", j.ncols(), j.ncols());
+        print_matrix(&m, Some(&["vx", "vy", "vz", "wx", "wy", "wz"]));
+    }
+    Ok(())
+}
+
+/// The target of `kin ik`: a position, or a pose with `--quaternion` (normalised; scalar last).
+fn target(args: &IkArgs) -> Result<Target<f64>, Failure> {
+    let p = exactly("--position", &args.position, 3, "numbers (x, y, z)")?;
+    let position = Point3::new(p[0], p[1], p[2]);
+    let Some(text) = &args.quaternion else {
+        return Ok(Target::Position(position));
+    };
+    let q = exactly("--quaternion", text, 4, "numbers (qx, qy, qz, qw)")?;
+    let quaternion = Quaternion::new(q[3], q[0], q[1], q[2]);
+    if quaternion.norm() < 1e-9 {
+        return Err(Failure::BadInput("--quaternion: the quaternion is zero".into()));
+    }
+    let rotation = UnitQuaternion::from_quaternion(quaternion);
+    Ok(Target::Pose(Isometry3::from_parts(Translation3::from(position.coords), rotation)))
+}
+
+fn ik(args: &IkArgs) -> Result<(), Failure> {
+    let robot = load(&args.robot)?;
+    let target = target(args)?;
+    let chain = robot.chain();
+    let seed = match &args.seed {
+        Some(text) => joint_values("--seed", text, &robot)?,
+        None => chain.limit_centres(),
+    };
+    let solver = SolverConfig::new(args.solver, args.restarts).build::<f64>();
+    let (converged, q, position_error, orientation_error, iterations) = match solver.solve_dyn(chain, &target, &seed) {
+        Ok(sol) => report(true, &sol),
+        Err(DynIkError::NotConverged { best }) => report(false, &best),
+        Err(DynIkError::Unreachable { distance, reach }) => {
+            eprintln!("target at {distance} m from the base is beyond the robot's reach of {reach} m");
+            // The seed is the best there is: its errors are the distance to the target.
+            let pose = chain.fk_matrix(&seed)?;
+            let e = target.error(&pose).component_mul(&target.weights());
+            let errors = (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm());
+            (false, seed.clone(), errors.0, errors.1, 0)
+        }
+        Err(other) => return Err(other.into()),
+    };
+    if args.robot.json {
+        print_json(&json!({
+            "q": q, "converged": converged, "position_error": position_error,
+            "orientation_error": orientation_error, "iterations": iterations,
+        }));
+    } else {
+        let values: Vec<String> = q.iter().map(|x| format!("{x:.6}")).collect();
+        println!("q = [{}]", values.join(", "));
+        println!(
+            "{} after {iterations} iterations: position error {position_error:.3e} m, orientation error \
+             {orientation_error:.3e} rad",
+            if converged { "converged" } else { "NOT converged" }
+        );
+    }
+    if converged { Ok(()) } else { Err(Failure::NotConverged) }
+}
+
+/// `(converged, q, position error, orientation error, iterations over all attempts)`.
+fn report(converged: bool, sol: &DynSolution<f64>) -> (bool, Vec<f64>, f64, f64, usize) {
+    (converged, sol.q().to_vec(), sol.position_error, sol.orientation_error, sol.total_iterations)
+}
+
+fn convert(args: &RobotArgs, to: Format, output: Option<&str>) -> Result<(), Failure> {
+    if args.json {
+        return Err(Failure::BadInput("convert: use --to json instead of --json".into()));
+    }
+    let robot = load(args)?;
+    let text = match to {
+        Format::Toml => robot.to_robot_file().to_toml()?,
+        Format::Json => robot.to_robot_file().to_json()? + "\n",
+        Format::Urdf => robot.to_urdf(),
+    };
+    match output {
+        Some(path) => std::fs::write(path, text).map_err(|e| Failure::BadInput(format!("{path}: {e}")))?,
+        None => print!("{text}"),
+    }
+    Ok(())
+}

@@ -1,0 +1,272 @@
+//! A robot loaded at run time: a [`DynChain`] with its robot's and joints' names, from a built-in
+//! name, a robot file or a URDF. The one loader behind the `kin` command line and the Python package.
+
+use std::fmt;
+use std::path::Path;
+
+use kin_core::robot_file::{RobotFile, RobotFileError};
+use kin_core::{DynChain, JointKind, KinError, Limits, with_chain};
+use kin_urdf::{ExportNames, Urdf, UrdfError};
+
+/// A named chain sized at run time: the chain, the robot's name and one name per joint.
+///
+/// `Display` prints its modified-DH table, limits, base and tool.
+///
+/// ```
+/// let panda = kin::Robot::load("panda", None, None)?;
+/// assert_eq!((panda.name(), panda.chain().dof()), ("panda", 7));
+/// assert_eq!(panda.joint_names()[0], "panda_joint1");
+/// let flange = panda.chain().fk(&panda.chain().limit_centres())?;
+/// assert!(flange.translation.vector.norm() > 0.3);
+/// assert!(panda.to_string().contains("panda_joint7"));
+/// # Ok::<(), kin::LoadError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robot {
+    name: String,
+    joint_names: Vec<String>,
+    chain: DynChain<f64>,
+}
+
+/// Why a robot could not be loaded. Each variant names the file or robot it concerns.
+///
+/// # When this occurs / how to handle it
+/// The input is wrong and retrying gives the same error: fix the name, the path or the file.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum LoadError {
+    /// A file could not be read.
+    #[error("{path}: {message}")]
+    Io {
+        /// The path given.
+        path: String,
+        /// The operating system's message.
+        message: String,
+    },
+    /// The name is neither a built-in robot nor a file with a known extension.
+    #[error(
+        "unknown robot `{name}`: expected excavator, panda, ur5, puma560, stanford, a robot file (.toml, .json) \
+         or a URDF (.urdf, .xml)"
+    )]
+    UnknownRobot {
+        /// The name given.
+        name: String,
+    },
+    /// Base or tip links were given for a robot that is not a URDF.
+    #[error("`{robot}` is not a URDF: base and tip links apply only to URDF files")]
+    LinksWithoutUrdf {
+        /// The robot given.
+        robot: String,
+    },
+    /// A URDF could not be converted.
+    #[error("{path}: {source}")]
+    Urdf {
+        /// The file (or `"<string>"`).
+        path: String,
+        /// What is wrong.
+        source: UrdfError,
+    },
+    /// A robot file could not be read.
+    #[error("{path}: {source}")]
+    RobotFile {
+        /// The file (or the built-in robot's name).
+        path: String,
+        /// What is wrong.
+        source: RobotFileError,
+    },
+}
+
+fn read(path: &str) -> Result<String, LoadError> {
+    std::fs::read_to_string(path).map_err(|e| LoadError::Io { path: path.to_owned(), message: e.to_string() })
+}
+
+impl Robot {
+    /// A robot of `chain` with the given names.
+    ///
+    /// # Errors
+    /// [`KinError::LengthMismatch`] (`"joint_names"`) unless there is one name per joint.
+    pub fn new(name: &str, joint_names: Vec<String>, chain: DynChain<f64>) -> Result<Robot, KinError> {
+        if joint_names.len() != chain.dof() {
+            return Err(KinError::LengthMismatch {
+                what: "joint_names",
+                expected: chain.dof(),
+                found: joint_names.len(),
+            });
+        }
+        Ok(Robot { name: name.to_owned(), joint_names, chain })
+    }
+
+    /// The robot's name.
+    pub fn name(&self) -> &str {
+        &self.name
+    }
+
+    /// One name per joint, in chain order.
+    pub fn joint_names(&self) -> &[String] {
+        &self.joint_names
+    }
+
+    /// The chain.
+    pub fn chain(&self) -> &DynChain<f64> {
+        &self.chain
+    }
+
+    /// The robot `spec` names: a built-in robot (`excavator`, `panda`, `ur5`, `puma560`, `stanford`),
+    /// a robot file (`.toml`, `.json`) or a URDF (`.urdf`, `.xml`), from `base` to `tip` for a URDF
+    /// (either left out: as [`Urdf::path_or_serial`], the root and the only leaf).
+    ///
+    /// # Errors
+    /// [`LoadError`], naming the file or robot: unknown names, unreadable files, invalid contents, and
+    /// links given for a robot that is not a URDF.
+    ///
+    /// ```
+    /// let ur5 = kin::Robot::load("ur5", None, None)?;
+    /// assert_eq!(ur5.chain.dof(), 6);
+    /// let err = kin::Robot::load("kuka", None, None).unwrap_err();
+    /// assert!(err.to_string().starts_with("unknown robot `kuka`"));
+    /// # Ok::<(), kin::LoadError>(())
+    /// ```
+    pub fn load(spec: &str, base: Option<&str>, tip: Option<&str>) -> Result<Robot, LoadError> {
+        let extension = Path::new(spec).extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+        let urdf = matches!(extension.as_deref(), Some("urdf" | "xml"));
+        if !urdf && (base.is_some() || tip.is_some()) {
+            return Err(LoadError::LinksWithoutUrdf { robot: spec.to_owned() });
+        }
+        let file_error = |source| LoadError::RobotFile { path: spec.to_owned(), source };
+        match extension.as_deref() {
+            Some("urdf" | "xml") => Robot::from_urdf_str(&read(spec)?, base, tip)
+                .map_err(|source| LoadError::Urdf { path: spec.to_owned(), source }),
+            Some("toml") => {
+                Robot::from_robot_file(&RobotFile::from_toml(&read(spec)?).map_err(file_error)?).map_err(file_error)
+            }
+            Some("json") => {
+                Robot::from_robot_file(&RobotFile::from_json(&read(spec)?).map_err(file_error)?).map_err(file_error)
+            }
+            _ => Robot::builtin(spec),
+        }
+    }
+
+    /// A built-in robot of kin-robots, by name (one of [`kin_robots::NAMES`]).
+    ///
+    /// # Errors
+    /// [`LoadError::UnknownRobot`] for another name.
+    pub fn builtin(name: &str) -> Result<Robot, LoadError> {
+        let text = kin_robots::robot_file(name).ok_or_else(|| LoadError::UnknownRobot { name: name.to_owned() })?;
+        let file_error = |source| LoadError::RobotFile { path: name.to_owned(), source };
+        Robot::from_robot_file(&RobotFile::from_toml(text).map_err(file_error)?).map_err(file_error)
+    }
+
+    /// The robot of a URDF document, from `base` to `tip` (as [`Robot::load`]); the joints keep the
+    /// URDF's names, and the robot its `name`.
+    ///
+    /// # Errors
+    /// The [`UrdfError`] of parsing, finding the path or converting it.
+    pub fn from_urdf_str(xml: &str, base: Option<&str>, tip: Option<&str>) -> Result<Robot, UrdfError> {
+        let urdf = Urdf::parse(xml)?;
+        let table = urdf.path_or_serial(base, tip)?.table()?;
+        Ok(Robot { name: urdf.name().to_owned(), chain: table.to_dyn_chain()?, joint_names: table.names })
+    }
+
+    /// The robot of a robot file.
+    ///
+    /// # Errors
+    /// The [`RobotFileError`] of [`RobotFile::to_dyn_chain`].
+    pub fn from_robot_file(file: &RobotFile) -> Result<Robot, RobotFileError> {
+        Ok(Robot {
+            name: file.name.clone(),
+            joint_names: file.joint_names().into_iter().map(String::from).collect(),
+            chain: file.to_dyn_chain()?,
+        })
+    }
+
+    /// The robot file of this robot.
+    pub fn to_robot_file(&self) -> RobotFile {
+        let names: Vec<&str> = self.joint_names.iter().map(String::as_str).collect();
+        with_chain!(&self.chain, c => {
+            // One name per joint is this type's invariant, so the array always fills.
+            let names = core::array::from_fn(|i| names.get(i).copied().unwrap_or_default());
+            RobotFile::from_chain(c, &self.name, names)
+        })
+    }
+
+    /// The robot as a URDF document (`kin_urdf::to_urdf_named`), joints named as here.
+    pub fn to_urdf(&self) -> String {
+        let names = &self.joint_names;
+        with_chain!(&self.chain, c => {
+            let mut export = ExportNames::numbered(&self.name);
+            for (slot, name) in export.joints.iter_mut().zip(names) {
+                slot.clone_from(name);
+            }
+            kin_urdf::to_urdf_named(c, &export)
+        })
+    }
+}
+
+/// `x` with rounding noise (below 1e-9) shown as 0, so that tables print no "-0.0000".
+fn tidy(x: f64) -> f64 {
+    if x.abs() < 1e-9 { 0.0 } else { x }
+}
+
+/// `q{i}` plus a non-zero offset, as the DH table's moving column shows it.
+fn moving(i: usize, offset: f64) -> String {
+    match tidy(offset) {
+        0.0 => format!("q{i}"),
+        o if o < 0.0 => format!("q{i} - {:.4}", -o),
+        o => format!("q{i} + {o:.4}"),
+    }
+}
+
+fn pose(f: &mut fmt::Formatter<'_>, label: &str, iso: &nalgebra::Isometry3<f64>) -> fmt::Result {
+    let t = iso.translation.vector;
+    let (r, p, y) = iso.rotation.euler_angles();
+    writeln!(
+        f,
+        "{label}: xyz = ({:.4}, {:.4}, {:.4}) m, rpy = ({:.4}, {:.4}, {:.4}) rad",
+        tidy(t.x),
+        tidy(t.y),
+        tidy(t.z),
+        tidy(r),
+        tidy(p),
+        tidy(y)
+    )
+}
+
+impl fmt::Display for Robot {
+    /// The modified-DH table in the layout of the excavator example, with the joints' names, then the
+    /// base and tool poses.
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(f, "{}: {} joints", self.name, self.chain.dof())?;
+        writeln!(
+            f,
+            "Modified (Craig) DH table: A_i = RotX(alpha_{{i-1}}) TransX(a_{{i-1}}) RotZ(theta_i) TransZ(d_i)"
+        )?;
+        writeln!(
+            f,
+            "{:>3}  {:>4}  {:>10}  {:>12}  {:>14}  {:>14}  {:>18}  joint",
+            "i", "kind", "a_{i-1} m", "alpha_{i-1}", "d_i m", "theta_i", "limits"
+        )?;
+        for (i, (j, name)) in self.chain.joints().iter().zip(&self.joint_names).enumerate() {
+            let (kind, d, theta) = match j.kind() {
+                JointKind::Revolute => ("R", format!("{:.4}", tidy(j.d())), moving(i + 1, j.theta())),
+                JointKind::Prismatic => ("P", moving(i + 1, j.d()), format!("{:.4}", tidy(j.theta()))),
+            };
+            let limits = match j.limits() {
+                Limits::Bounded { lower, upper } => format!("[{:.4}, {:.4}]", tidy(lower), tidy(upper)),
+                Limits::Continuous => "continuous".to_owned(),
+            };
+            writeln!(
+                f,
+                "{:>3}  {:>4}  {:>10.4}  {:>12.4}  {:>14}  {:>14}  {:>18}  {name}",
+                i + 1,
+                kind,
+                tidy(j.a()),
+                tidy(j.alpha()),
+                d,
+                theta,
+                limits
+            )?;
+        }
+        pose(f, "base (frame {0} in the world)", self.chain.base())?;
+        pose(f, &format!("tool (in frame {{{}}})", self.chain.dof()), self.chain.tool())
+    }
+}

@@ -1,0 +1,245 @@
+//! The `kin` binary, run as a user runs it: every command, its JSON, its exit status, and every kind of
+//! bad input (one line on stderr, exit status 2, no panic).
+
+use std::path::PathBuf;
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+fn data(path: &str) -> String {
+    format!("{}/tests/data/{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn kin(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_kin")).args(args).output().expect("the kin binary runs")
+}
+
+/// Runs `kin` expecting exit status `code`, and returns its standard output.
+fn expect(code: i32, args: &[&str]) -> String {
+    let out = kin(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(code), "kin {args:?}: stderr {stderr}");
+    assert!(!stderr.contains("panicked") && !stderr.contains("RUST_BACKTRACE"), "kin {args:?}: {stderr}");
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn json(args: &[&str]) -> Value {
+    let text = expect(0, args);
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("kin {args:?}: {e}: {text}"))
+}
+
+/// Bad input: exit status 2 and one line on stderr containing `needle`.
+fn refused(args: &[&str], needle: &str) {
+    let out = kin(args);
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "kin {args:?}: {stderr}");
+    assert_eq!(stderr.trim_end().lines().count(), 1, "kin {args:?}: one line expected, got {stderr}");
+    assert!(stderr.contains(needle), "kin {args:?}: {stderr:?} should mention {needle:?}");
+    assert!(out.stdout.is_empty(), "kin {args:?} printed {:?}", String::from_utf8_lossy(&out.stdout));
+}
+
+fn matrix(v: &Value) -> Vec<Vec<f64>> {
+    v.as_array().unwrap().iter().map(|r| r.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()).collect()
+}
+
+fn list(q: &[f64]) -> String {
+    q.iter().map(|x| format!("{x:?}")).collect::<Vec<_>>().join(",")
+}
+
+#[test]
+fn fk_of_the_excavator_is_the_reports() {
+    let q = format!("0,{},{},0", -std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_4);
+    let pose = matrix(&json(&["fk", "excavator", "--q", &q, "--json"])["pose"]);
+    // The lab report: the bucket tip at (-4.9213, 0, 3.1213).
+    assert!((pose[0][3] + 4.9213).abs() < 1e-4 && pose[1][3].abs() < 1e-12 && (pose[2][3] - 3.1213).abs() < 1e-4);
+    assert_eq!(pose[3], [0.0, 0.0, 0.0, 1.0]);
+    let text = expect(0, &["fk", "excavator", "--q", &q]);
+    assert!(text.contains("-4.921320") && text.contains("3.121320"), "{text}");
+}
+
+#[test]
+fn negative_lists_parse_in_both_forms() {
+    let a = json(&["fk", "panda", "--q", "-1.5,0.2,0,-1.0,0,1.0,0", "--json"]);
+    let b = json(&["fk", "panda", "--q=-1.5,0.2,0,-1.0,0,1.0,0", "--json"]);
+    assert_eq!(a, b);
+}
+
+#[test]
+fn jacobian_of_a_planar_joint() {
+    // The excavator at zero: the swing joint turns about world z.
+    let j = matrix(&json(&["jacobian", "excavator", "--q", "0,0,0,0", "--json"])["jacobian"]);
+    assert_eq!(j.len(), 6);
+    assert!(j.iter().all(|row| row.len() == 4));
+    assert_eq!([j[3][0], j[4][0], j[5][0]], [0.0, 0.0, 1.0]);
+    let text = expect(0, &["jacobian", "ur5", "--q", "0,0,0,0,0,0"]);
+    assert!(text.lines().any(|l| l.trim_start().starts_with("wz")), "{text}");
+}
+
+#[test]
+fn fk_on_every_urdf_matches_pinocchio() {
+    let dir = PathBuf::from(data("urdf/reference"));
+    let mut files = 0;
+    for entry in std::fs::read_dir(&dir).unwrap() {
+        let reference: Value = serde_json::from_str(&std::fs::read_to_string(entry.unwrap().path()).unwrap()).unwrap();
+        let urdf = data(&format!("urdf/{}", reference["urdf"].as_str().unwrap()));
+        let (base, tip) = (reference["base_link"].as_str().unwrap(), reference["tip_link"].as_str().unwrap());
+        for sample in reference["samples"].as_array().unwrap().iter().take(5) {
+            let q: Vec<f64> = sample["q"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+            let q = list(&q);
+            let out = json(&["fk", &urdf, "--base", base, "--tip", tip, "--q", &q, "--json"]);
+            let pose = matrix(&out["pose"]);
+            let expected: Vec<f64> = sample["T"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+            for r in 0..4 {
+                for c in 0..4 {
+                    assert!((pose[r][c] - expected[4 * r + c]).abs() < 1e-9, "{urdf}: {r},{c}");
+                }
+            }
+        }
+        files += 1;
+    }
+    assert_eq!(files, 5);
+}
+
+#[test]
+fn inspect_prints_the_table_and_json() {
+    let text = expect(0, &["inspect", "excavator"]);
+    assert!(text.contains("alpha_{i-1}") && text.contains("swing") && text.contains("[-3.1416, 3.1416]"), "{text}");
+    let v = json(&["inspect", "stanford", "--json"]);
+    assert_eq!(v["dof"], 6);
+    let joints = v["joints"].as_array().unwrap();
+    assert_eq!(joints.len(), 6);
+    assert_eq!(joints[2]["kind"], "prismatic");
+    for key in ["name", "a", "alpha", "d", "theta", "lower", "upper"] {
+        assert!(joints[0].get(key).is_some(), "{key}");
+    }
+    assert_eq!(matrix(&v["base"]).len(), 4);
+    // A continuous joint has null limits (the Kinova's first joint).
+    let kinova = data("urdf/kinova_j2s6s200.urdf");
+    let v = json(&["inspect", &kinova, "--base", "j2s6s200_link_base", "--tip", "j2s6s200_end_effector", "--json"]);
+    assert!(v["joints"][0]["lower"].is_null() && v["joints"][0]["upper"].is_null());
+    assert_eq!(matrix(&v["tool"])[3], [0.0, 0.0, 0.0, 1.0]);
+}
+
+#[test]
+fn a_single_chain_urdf_needs_no_links() {
+    let v = json(&["inspect", &data("urdf/xarm7.urdf"), "--json"]);
+    assert_eq!(v["dof"], 7);
+    // The Panda's hand branches into fingers: the error lists the leaves.
+    refused(&["inspect", &data("urdf/panda.urdf")], "panda_leftfinger");
+}
+
+#[test]
+fn ik_solves_positions_and_poses() {
+    let pose = matrix(&json(&["fk", "panda", "--q", "0.3,-0.4,0.2,-2.0,0.1,1.8,0.5", "--json"])["pose"]);
+    let position = format!("{},{},{}", pose[0][3], pose[1][3], pose[2][3]);
+    let r = kin::nalgebra::Matrix3::from_fn(|i, j| pose[i][j]);
+    let q = kin::nalgebra::UnitQuaternion::from_matrix(&r);
+    let quaternion = format!("{},{},{},{}", q.i, q.j, q.k, q.w);
+    for solver in ["dls", "pinv", "transpose"] {
+        let v =
+            json(&["ik", "panda", "--position", &position, "--quaternion", &quaternion, "--solver", solver, "--json"]);
+        assert_eq!(v["converged"], true, "{solver}: {v}");
+        assert!(v["position_error"].as_f64().unwrap() <= 1e-6 && v["orientation_error"].as_f64().unwrap() <= 1e-6);
+        let q: Vec<f64> = v["q"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        let reached = matrix(&json(&["fk", "panda", "--q", &list(&q), "--json"])["pose"]);
+        for r in 0..3 {
+            for c in 0..4 {
+                assert!((reached[r][c] - pose[r][c]).abs() < 1e-5, "{solver}");
+            }
+        }
+        assert!(v["iterations"].as_u64().is_some());
+    }
+    // A position only, from a seed given with a leading minus sign.
+    let v = json(&[
+        "ik",
+        "excavator",
+        "--position=-0.5,0,5",
+        "--seed=0,-0.7853981633974483,0.7853981633974483,0",
+        "--json",
+    ]);
+    assert_eq!(v["converged"], true);
+    let text = expect(0, &["ik", "excavator", "--position", "-0.5,0,5"]);
+    assert!(text.starts_with("q = [") && text.contains("converged"), "{text}");
+}
+
+#[test]
+fn ik_that_does_not_converge_exits_1_with_the_best_q() {
+    // Beyond the excavator's reach: refused by the reach check, the seed is the answer.
+    let out = kin(&["ik", "excavator", "--position", "100,0,0", "--json"]);
+    assert_eq!(out.status.code(), Some(1));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["converged"], false);
+    assert_eq!(v["q"].as_array().unwrap().len(), 4);
+    // Within the reach bound but out of the workspace (straight above the swing axis, too high), with
+    // no restarts: the solver runs out of iterations.
+    let out = kin(&["ik", "excavator", "--position", "0,0,6.7", "--restarts", "0", "--json"]);
+    assert_eq!(out.status.code(), Some(1), "{}", String::from_utf8_lossy(&out.stdout));
+    let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["converged"], false);
+    assert!(v["position_error"].as_f64().unwrap() > 1e-3);
+}
+
+#[test]
+fn convert_round_trips_through_every_format() {
+    let dir = std::env::temp_dir().join(format!("kin-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let q = "0.1,-0.2,0.3,-1.2,0.4,1.1";
+    let reference = json(&["fk", "puma560", "--q", q, "--json"]);
+    for (format, ext) in [("toml", "toml"), ("json", "json"), ("urdf", "urdf")] {
+        let file = dir.join(format!("puma.{ext}"));
+        let file = file.to_str().unwrap();
+        expect(0, &["convert", "puma560", "--to", format, "-o", file]);
+        let back = json(&["fk", file, "--q", q, "--json"]);
+        let (a, b) = (matrix(&reference["pose"]), matrix(&back["pose"]));
+        for r in 0..4 {
+            for c in 0..4 {
+                assert!((a[r][c] - b[r][c]).abs() < 1e-12, "{format}");
+            }
+        }
+    }
+    let toml = expect(0, &["convert", "ur5", "--to", "toml"]);
+    assert!(toml.contains("format = \"kin-robot/1\""));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn bad_input_is_one_line_and_exit_2() {
+    let panda_q = "0,0,0,-1,0,1,0";
+    refused(&["fk", "kuka", "--q", "0"], "unknown robot `kuka`");
+    refused(&["fk", "missing.urdf", "--q", "0"], "missing.urdf");
+    refused(&["fk", "missing.toml", "--q", "0"], "missing.toml");
+    refused(&["fk", "panda", "--q", "0,0,0"], "expected 7 joint values");
+    refused(&["fk", "panda", "--q", "0,0,0,nan,0,0,0"], "not a finite number");
+    refused(&["fk", "panda", "--q", "0,0,0,inf,0,0,0"], "not a finite number");
+    refused(&["fk", "panda", "--q", "0,0,zero,0,0,0,0"], "`zero` is not a number");
+    refused(&["fk", "panda"], "--q");
+    refused(&["jacobian", "panda", "--q", "1,2"], "expected 7");
+    refused(&["fk", "panda", "--base", "a", "--q", panda_q], "not a URDF");
+    let panda = data("urdf/panda.urdf");
+    refused(&["fk", &panda, "--base", "panda_link0", "--tip", "nowhere", "--q", panda_q], "nowhere");
+    refused(&["ik", "panda", "--position", "1,2"], "expected 3 numbers");
+    refused(&["ik", "panda", "--position", "0.3,0,0.5", "--quaternion", "0,0,0,0"], "zero");
+    refused(&["ik", "panda", "--position", "0.3,0,0.5", "--solver", "newton"], "newton");
+    refused(&["ik", "panda", "--position", "0.3,0,0.5", "--seed", "0,0"], "--seed");
+    refused(&["convert", "panda", "--to", "yaml"], "yaml");
+    refused(&["frobnicate"], "frobnicate");
+    // A file that is not what its extension says.
+    let dir = std::env::temp_dir().join(format!("kin-cli-bad-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, "this is not toml [").unwrap();
+    refused(&["inspect", bad.to_str().unwrap()], "bad.toml");
+    let bad = dir.join("bad.urdf");
+    std::fs::write(&bad, "<robot name='x'><link name='a'/>").unwrap();
+    refused(&["inspect", bad.to_str().unwrap()], "malformed URDF");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn help_exits_0() {
+    let text = expect(0, &["--help"]);
+    for verb in ["inspect", "fk", "jacobian", "ik", "convert"] {
+        assert!(text.contains(verb), "{verb}");
+    }
+    assert!(expect(0, &["ik", "--help"]).contains("--quaternion"));
+}
