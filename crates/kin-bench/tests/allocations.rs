@@ -12,8 +12,10 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::cell::Cell;
 
-use kin_core::Chain;
-use kin_ik::{DampedLeastSquares, IkSolver, JacobianTranspose, PseudoInverse, Restarts, Target};
+use kin_core::{Chain, DynChain};
+use kin_ik::{
+    DampedLeastSquares, IkSolver, JacobianTranspose, PseudoInverse, Restarts, SolverConfig, SolverKind, Target,
+};
 use nalgebra::{Point3, SVector};
 
 struct Counting;
@@ -108,6 +110,37 @@ fn solves_without_a_trace_never_allocate() {
     solves("excavator", &kin_robots::excavator::<f64>(), false);
     solves("ur5", &kin_robots::ur5::<f64>(), true);
     solves("panda", &kin_robots::panda::<f64>(), true);
+}
+
+/// The chain sized at run time: FK, the Jacobian into a buffer, link frames into a buffer and solves
+/// (a solver chosen by name, with restarts) allocate nothing either.
+#[test]
+fn dyn_chains_never_allocate() {
+    for chain in [
+        DynChain::from(kin_robots::excavator::<f64>()),
+        DynChain::from(kin_robots::ur5::<f64>()),
+        DynChain::from(kin_robots::panda::<f64>()),
+    ] {
+        let n = chain.dof();
+        let mut j = nalgebra::DMatrix::zeros(6, n);
+        let mut frames = vec![nalgebra::IsometryMatrix3::identity(); n];
+        let solver = SolverConfig::new(SolverKind::DampedLeastSquares, 20).build::<f64>();
+        let centres = chain.limit_centres();
+        let mut converged = 0;
+        for k in 0..8 {
+            let q: Vec<f64> = centres.iter().map(|c| c + 0.1 * k as f64 - 0.3).collect();
+            let q = chain.clamp_to_limits(&q).unwrap();
+            assert_eq!(allocations(|| chain.fk(&q).unwrap()).0, 0, "dof {n} fk");
+            assert_eq!(allocations(|| chain.fk_matrix(&q).unwrap()).0, 0, "dof {n} fk_matrix");
+            assert_eq!(allocations(|| chain.jacobian_into(&q, &mut j).unwrap()).0, 0, "dof {n} jacobian_into");
+            assert_eq!(allocations(|| chain.link_frames_into(&q, &mut frames).unwrap()).0, 0, "dof {n} frames");
+            let target = Target::Pose(chain.fk(&q).unwrap());
+            let (count, result) = allocations(|| solver.solve_dyn(&chain, &target, &centres).ok());
+            assert_eq!(count, 0, "dof {n} solve_dyn: {count} allocations");
+            converged += usize::from(result.is_some());
+        }
+        assert!(converged > 0, "dof {n}: nothing converged");
+    }
 }
 
 #[test]

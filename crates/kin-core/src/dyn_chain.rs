@@ -391,9 +391,7 @@ impl<T: RealField + Copy> DynChain<T> {
     /// # Ok::<(), kin_core::KinError>(())
     /// ```
     pub fn jacobian(&self, q: &[T]) -> Result<DMatrix<T>, KinError> {
-        let mut j = DMatrix::zeros(6, self.dof());
-        self.jacobian_into(q, &mut j)?;
-        Ok(j)
+        with_chain!(self, c => Ok(DMatrix::from_column_slice(6, c.dof(), c.jacobian(&vector("q", q)?).as_slice())))
     }
 
     /// [`DynChain::jacobian`] written into a 6 x dof matrix of yours: a `DMatrix`, or a view of any
@@ -424,7 +422,12 @@ impl<T: RealField + Copy> DynChain<T> {
             let q = vector("q", q)?;
             check_len("out rows", 6, out.nrows())?;
             check_len("out columns", c.dof(), out.ncols())?;
-            out.copy_from(&c.jacobian(&q));
+            let j = c.jacobian(&q);
+            for (mut to, from) in out.column_iter_mut().zip(j.column_iter()) {
+                for r in 0..6 {
+                    to[r] = from[r];
+                }
+            }
             Ok(())
         })
     }
