@@ -52,14 +52,14 @@ impl<T: RealField + Copy> DynSolution<T> {
 }
 
 impl<T: RealField + Copy, const N: usize> From<&Solution<T, N>> for DynSolution<T> {
-    /// The same figures; `N` must be at most [`MAX_DOF`] (extra joints are dropped otherwise).
+    /// The same figures. `N` is at most [`MAX_DOF`]: another `N` does not compile.
     fn from(s: &Solution<T, N>) -> Self {
+        const { assert!(N <= MAX_DOF, "a DynSolution holds at most MAX_DOF (12) joints") };
         let mut q = [T::zero(); MAX_DOF];
-        let dof = N.min(MAX_DOF);
-        q[..dof].copy_from_slice(&s.q.as_slice()[..dof]);
+        q[..N].copy_from_slice(s.q.as_slice());
         DynSolution {
             q,
-            dof,
+            dof: N,
             pose: s.pose,
             position_error: s.position_error,
             orientation_error: s.orientation_error,
