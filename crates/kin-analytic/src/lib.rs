@@ -1,0 +1,682 @@
+#![doc = include_str!("../README.md")]
+#![forbid(unsafe_code)]
+#![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
+
+mod error;
+mod model;
+mod solutions;
+mod subproblems;
+
+use kin_core::{Chain, JointKind, Limits};
+use kin_ik::{IkError, IkSolver, Observer, Settings, Solution, Target};
+use nalgebra::{Isometry3, Matrix3, Point3, RealField, SMatrix, SVector, Vector3};
+
+pub use error::NotSolvable;
+pub use solutions::{CAPACITY, Solutions};
+
+use model::{Buf, Position3, Prepared6, detect_position, detect6, model, solve_position, solve6};
+
+/// The default tolerance of [`Analytic::new`]: axes this close (metres, and radians of angle) to
+/// meeting or to parallel count as a family member, solved in closed form on the snapped chain and
+/// polished by Newton's method on the true one.
+pub const DEFAULT_TOLERANCE: f64 = 5e-3;
+
+/// The closed-form family [`Analytic`] found for pose targets.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum Family {
+    /// The last three free axes meet in a point (Puma 560, Stanford arm, most industrial arms).
+    SphericalWrist,
+    /// The first three free axes meet in a point, solved through the reversed chain (the Panda).
+    SphericalShoulder,
+    /// Free axes 2, 3, 4 are parallel and axes 5, 6 meet (the UR family).
+    ThreeParallel,
+    /// Free axes 3, 4, 5 are parallel and axes 1, 2 meet (the UR family reversed).
+    ThreeParallelReversed,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct PosePlan<T: nalgebra::Scalar> {
+    free: [usize; 6],
+    /// Prepared once when nothing is locked (the model does not depend on the seed).
+    fixed: Option<Prepared6<T>>,
+    family: Family,
+}
+
+#[derive(Debug, Clone, Copy)]
+struct PositionPlan<T: nalgebra::Scalar> {
+    free: [usize; 3],
+    fixed: Option<(Position3<T>, Vector3<T>, T)>,
+}
+
+/// A closed-form inverse-kinematics solver prepared for one chain: every solution of a pose (or, for
+/// position chains, a position), found by the decomposition of the chain's geometry into
+/// Paden–Kahan subproblems.
+///
+/// # Contents
+/// - Building: [`Analytic::new`], [`Analytic::with_tolerance`]; what was found: [`Analytic::family`],
+///   [`Analytic::locked_joints`], [`Analytic::solves_poses`], [`Analytic::solves_positions`].
+/// - All solutions: [`Analytic::solve_all`] (poses), [`Analytic::solve_position_all`] (positions).
+/// - One solution, as every kin solver gives it: `impl IkSolver` (the nearest to the seed, with a
+///   search over a locked joint when the seed's value admits none).
+///
+/// Families (see docs/analytic.md): a spherical wrist, a spherical shoulder (the reversed chain's
+/// wrist), three parallel axes with the last two meeting (UR), and 3-joint position problems whose
+/// first two or last two axes meet or are parallel (the excavator). A 7-joint chain has one joint
+/// locked at the seed's value (the last one that leaves a family: the Panda's joint 7); position chains
+/// of more than three joints keep all but three joints at the seed's values (the excavator's bucket).
+///
+/// ```
+/// use kin_analytic::{Analytic, Family};
+/// use nalgebra::SVector;
+///
+/// let ur5 = kin_robots::ur5::<f64>();
+/// let solver = Analytic::new(&ur5)?;
+/// assert_eq!(solver.family(), Some(Family::ThreeParallel));
+/// let q = SVector::<f64, 6>::new(0.1, -1.2, 1.4, -0.3, 1.1, 0.5);
+/// let pose = ur5.fk(&q);
+/// let all = solver.solve_all(&pose, &q);
+/// assert_eq!(all.len(), 8);
+/// for s in all.iter() {
+///     let reached = ur5.fk(s);
+///     assert!((reached.translation.vector - pose.translation.vector).norm() < 1e-10);
+///     assert!(reached.rotation.angle_to(&pose.rotation) < 1e-9);
+/// }
+/// # Ok::<(), kin_analytic::NotSolvable>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct Analytic<T: nalgebra::Scalar, const N: usize> {
+    chain: Chain<T, N>,
+    pose: Option<PosePlan<T>>,
+    position: Option<PositionPlan<T>>,
+    tolerance: T,
+    settings: Settings,
+}
+
+fn cv<T: RealField + Copy>(x: f64) -> T {
+    nalgebra::convert(x)
+}
+
+/// Snaps below this size are rounding: no polishing.
+fn exact<T: RealField + Copy>() -> T {
+    T::default_epsilon() * cv(1e3)
+}
+
+/// What every returned solution meets (metres and radians) on a polished, nearly special chain.
+fn accept<T: RealField + Copy>() -> T {
+    exact::<T>().max(cv(1e-10))
+}
+
+/// Newton's method stops below this.
+fn tight<T: RealField + Copy>() -> T {
+    T::default_epsilon() * cv(64.0)
+}
+
+/// Entries closer than this are the same solution.
+fn same<T: RealField + Copy>() -> T {
+    T::default_epsilon().sqrt() * cv(0.1)
+}
+
+/// Lock values at which a family must hold for it not to depend on the locked joints.
+const PROBES: [f64; 3] = [0.0, 0.7, -1.9];
+
+/// Every choice of `M` indices out of `0..n`, in lexicographic order (so the first choices lock the
+/// latest joints).
+fn choices<const M: usize>(n: usize) -> Vec<[usize; M]> {
+    let mut out = Vec::new();
+    let mut idx = [0usize; M];
+    fn rec<const M: usize>(n: usize, k: usize, start: usize, idx: &mut [usize; M], out: &mut Vec<[usize; M]>) {
+        if k == M {
+            out.push(*idx);
+            return;
+        }
+        for i in start..n {
+            idx[k] = i;
+            rec(n, k + 1, i + 1, idx, out);
+        }
+    }
+    if M <= n {
+        rec(n, 0, 0, &mut idx, &mut out);
+    }
+    out
+}
+
+impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
+    /// Inspects `chain` and prepares its closed form, with [`DEFAULT_TOLERANCE`] for nearly special
+    /// chains.
+    ///
+    /// A chain of 6 or 7 joints needs a pose family (a 7-joint chain gets one joint locked); a chain
+    /// of 3 to 5 joints needs a 3-joint position family. A chain with a pose family gets a position
+    /// family as well when one exists (its first three joints with the others locked).
+    ///
+    /// # Errors
+    /// [`NotSolvable`] naming what the chain lacks.
+    ///
+    /// ```
+    /// use kin_analytic::{Analytic, NotSolvable};
+    /// use kin_core::{Chain, Joint};
+    ///
+    /// assert!(Analytic::new(&kin_robots::panda::<f64>()).is_ok());
+    /// let twisted: Chain<f64, 6> = Chain::new([0.3, 0.5, 0.2, 0.7, 0.4, 0.6].map(|t| Joint::revolute(0.2, t, 0.1, 0.0)))?;
+    /// assert!(matches!(Analytic::new(&twisted), Err(NotSolvable::NoFamily { .. })));
+    /// # Ok::<(), kin_core::KinError>(())
+    /// ```
+    pub fn new(chain: &Chain<T, N>) -> Result<Self, NotSolvable> {
+        Self::with_tolerance(chain, cv(DEFAULT_TOLERANCE))
+    }
+
+    /// [`Analytic::new`] with another tolerance (metres and radians) for "meets" and "parallel";
+    /// 0 accepts exact families only (to rounding).
+    ///
+    /// # Errors
+    /// [`NotSolvable::InvalidTolerance`] unless `0 <= tolerance <= 0.05`; otherwise as
+    /// [`Analytic::new`].
+    pub fn with_tolerance(chain: &Chain<T, N>, tolerance: T) -> Result<Self, NotSolvable> {
+        if !(tolerance >= T::zero() && tolerance <= cv(0.05)) {
+            return Err(NotSolvable::InvalidTolerance);
+        }
+        if N < 3 {
+            return Err(NotSolvable::TooFewJoints { joints: N });
+        }
+        if N > 7 {
+            return Err(NotSolvable::TooManyJoints { joints: N, max: 7 });
+        }
+        let tol = tolerance.max(exact());
+        let pose = if N >= 6 { Self::find_pose(chain, tol) } else { None };
+        let position = Self::find_position(chain, tol);
+        if N >= 6 && pose.is_none() {
+            return Err(NotSolvable::NoFamily {
+                joints: N,
+                reason: if N == 6 {
+                    "neither three consecutive axes meeting in a point (with a solvable position part) nor axes 2-4 or 3-5 parallel with the other end's last two axes meeting"
+                } else {
+                    "no single locked joint leaves six axes with a spherical wrist, a spherical shoulder or three parallel axes"
+                },
+            });
+        }
+        if position.is_none() && pose.is_none() {
+            return Err(NotSolvable::NoFamily {
+                joints: N,
+                reason: "no three joints whose first two or last two axes meet or are parallel (a 3-joint position family)",
+            });
+        }
+        Ok(Analytic { chain: chain.clone(), pose, position, tolerance: tol, settings: Settings::default() })
+    }
+
+    /// The configuration with the free joints at 0 and the others at `v`.
+    fn probe(free: &[usize], v: T) -> SVector<T, N> {
+        SVector::from_fn(|i, _| if free.contains(&i) { T::zero() } else { v })
+    }
+
+    fn find_pose(chain: &Chain<T, N>, tol: T) -> Option<PosePlan<T>> {
+        // Lexicographic order locks the latest joint first: the Panda's joint 7 before its joint 1.
+        for free in choices::<6>(N) {
+            let mut family = None;
+            let ok = PROBES.iter().all(|&v| match detect6(&model(chain, &free, &Self::probe(&free, cv(v))), tol) {
+                Some(p) => {
+                    let f = family_of(&p);
+                    let same_family = family.is_none_or(|g| g == f);
+                    family = Some(f);
+                    same_family
+                }
+                None => false,
+            });
+            if let (true, Some(family)) = (ok, family) {
+                let fixed = if N == 6 { detect6(&model(chain, &free, &SVector::zeros()), tol) } else { None };
+                return Some(PosePlan { free, fixed, family });
+            }
+        }
+        None
+    }
+
+    fn find_position(chain: &Chain<T, N>, tol: T) -> Option<PositionPlan<T>> {
+        for free in choices::<3>(N) {
+            let ok = PROBES.iter().all(|&v| {
+                let m = model(chain, &free, &Self::probe(&free, cv(v)));
+                detect_position(&m.axes, tol).is_some()
+            });
+            if ok {
+                let fixed = if N == 3 {
+                    let m = model(chain, &free, &SVector::zeros());
+                    detect_position(&m.axes, tol).map(|(p, dev)| (p, m.tool_p, dev))
+                } else {
+                    None
+                };
+                return Some(PositionPlan { free, fixed });
+            }
+        }
+        None
+    }
+
+    /// The chain this solver was prepared for.
+    pub fn chain(&self) -> &Chain<T, N> {
+        &self.chain
+    }
+
+    /// The tolerance the families were detected with (metres and radians).
+    pub fn tolerance(&self) -> T {
+        self.tolerance
+    }
+
+    /// The pose family found, or `None` for a chain of fewer than six joints.
+    pub fn family(&self) -> Option<Family> {
+        self.pose.map(|p| p.family)
+    }
+
+    /// Whether [`Analytic::solve_all`] can find poses (the chain has a pose family).
+    pub fn solves_poses(&self) -> bool {
+        self.pose.is_some()
+    }
+
+    /// Whether [`Analytic::solve_position_all`] can find positions.
+    pub fn solves_positions(&self) -> bool {
+        self.position.is_some()
+    }
+
+    /// The joints a pose solve keeps at the seed's values (empty for a 6-joint chain; `[6]` for the
+    /// Panda: its joint 7, zero-based).
+    ///
+    /// ```
+    /// let solver = kin_analytic::Analytic::new(&kin_robots::panda::<f64>())?;
+    /// assert_eq!(solver.locked_joints(), vec![6]);
+    /// # Ok::<(), kin_analytic::NotSolvable>(())
+    /// ```
+    pub fn locked_joints(&self) -> Vec<usize> {
+        match &self.pose {
+            Some(p) => (0..N).filter(|i| !p.free.contains(i)).collect(),
+            None => self.position.map_or_else(Vec::new, |p| (0..N).filter(|i| !p.free.contains(i)).collect()),
+        }
+    }
+
+    /// The joints a position solve keeps at the seed's values (the excavator's bucket, `[3]`).
+    pub fn position_locked_joints(&self) -> Vec<usize> {
+        self.position.map_or_else(Vec::new, |p| (0..N).filter(|i| !p.free.contains(i)).collect())
+    }
+
+    /// Every configuration whose tool pose is `pose`: each revolute joint moved by whole turns to its
+    /// equivalent nearest `seed` within the limits, each solution once, none outside the limits.
+    ///
+    /// Locked joints (see [`Analytic::locked_joints`]) keep the seed's values, clamped into their
+    /// limits. At a singular pose (a continuum of solutions: the wrist's middle joint straight, the
+    /// wrist centre on the first axis) the seed's value fills the free joint. Every solution meets the
+    /// pose to rounding on an exact family member, and to 1e-10 m and rad (f64) after Newton
+    /// polishing on a nearly special chain (a branch that does not polish is dropped). No heap
+    /// allocation.
+    ///
+    /// An unreachable pose, a pose or seed with a non-finite entry, or a chain without a pose family
+    /// (fewer than six joints) gives no solutions.
+    ///
+    /// ```
+    /// use kin_analytic::Analytic;
+    /// use nalgebra::SVector;
+    ///
+    /// let panda = kin_robots::panda::<f64>();
+    /// let solver = Analytic::new(&panda)?;
+    /// let q = SVector::<f64, 7>::from_column_slice(&[0.2, 0.3, -0.4, -1.8, 0.5, 1.6, 0.7]);
+    /// let all = solver.solve_all(&panda.fk(&q), &q);
+    /// assert!(all.iter().any(|s| (s - q).norm() < 1e-9));
+    /// assert!(all.iter().all(|s| s[6] == q[6] && panda.within_limits(s)));
+    /// # Ok::<(), kin_analytic::NotSolvable>(())
+    /// ```
+    pub fn solve_all(&self, pose: &Isometry3<T>, seed: &SVector<T, N>) -> Solutions<T, N> {
+        let mut out = Solutions::empty();
+        let Some(plan) = &self.pose else { return out };
+        if !finite_iso(pose) || !seed.iter().all(|x| x.is_finite()) {
+            return out;
+        }
+        let seed = self.chain.clamp_to_limits(seed);
+        let r = pose.rotation.to_rotation_matrix().into_inner();
+        let p = pose.translation.vector;
+        self.pose_at(plan, &r, &p, &seed, &mut out);
+        out
+    }
+
+    fn pose_at(
+        &self,
+        plan: &PosePlan<T>,
+        r: &Matrix3<T>,
+        p: &Vector3<T>,
+        seed: &SVector<T, N>,
+        out: &mut Solutions<T, N>,
+    ) {
+        let prepared = match plan.fixed {
+            Some(f) => f,
+            None => match detect6(&model(&self.chain, &plan.free, &Self::masked(seed, &plan.free)), self.tolerance) {
+                Some(f) => f,
+                None => return,
+            },
+        };
+        let mseed = plan.free.map(|i| seed[i]);
+        let mut buf = Buf::new([T::zero(); 6]);
+        solve6(&prepared, r, p, &mseed, &mut buf);
+        let polish = prepared.deviation > exact();
+        for m in buf.as_slice() {
+            let mut q = *seed;
+            for (k, &i) in plan.free.iter().enumerate() {
+                q[i] = m[k];
+            }
+            if polish && !self.polish(&plan.free, &mut q, r, Some(p), None) {
+                continue;
+            }
+            if self.wrap(&mut q, seed) {
+                out.push_unique(q, same());
+            }
+        }
+    }
+
+    /// `seed` with the free joints at 0: the reference configuration of a model.
+    fn masked(seed: &SVector<T, N>, free: &[usize]) -> SVector<T, N> {
+        let mut q = *seed;
+        for &i in free {
+            q[i] = T::zero();
+        }
+        q
+    }
+
+    /// Every configuration whose tool origin is at `point`, as [`Analytic::solve_all`] for poses: the
+    /// joints outside the position family (see [`Analytic::position_locked_joints`]) keep the seed's
+    /// values, clamped into their limits.
+    ///
+    /// A non-finite point or seed, an unreachable point, or a chain without a position family gives no
+    /// solutions.
+    ///
+    /// ```
+    /// use kin_analytic::Analytic;
+    /// use nalgebra::{Point3, Vector4};
+    ///
+    /// let excavator = kin_robots::excavator::<f64>();
+    /// let solver = Analytic::new(&excavator)?;
+    /// let q = Vector4::new(0.4, -0.8, 0.9, -0.5);
+    /// let tip = Point3::from(excavator.fk(&q).translation.vector);
+    /// let all = solver.solve_position_all(&tip, &q);
+    /// assert!(all.iter().any(|s| (s - q).norm() < 1e-9));
+    /// for s in all.iter() {
+    ///     assert!((excavator.fk(s).translation.vector - tip.coords).norm() < 1e-10);
+    /// }
+    /// # Ok::<(), kin_analytic::NotSolvable>(())
+    /// ```
+    pub fn solve_position_all(&self, point: &Point3<T>, seed: &SVector<T, N>) -> Solutions<T, N> {
+        let mut out = Solutions::empty();
+        let Some(plan) = &self.position else { return out };
+        if !point.coords.iter().all(|x| x.is_finite()) || !seed.iter().all(|x| x.is_finite()) {
+            return out;
+        }
+        let seed = self.chain.clamp_to_limits(seed);
+        self.position_at(plan, &point.coords, &seed, &mut out);
+        out
+    }
+
+    fn position_at(&self, plan: &PositionPlan<T>, p: &Vector3<T>, seed: &SVector<T, N>, out: &mut Solutions<T, N>) {
+        let (prepared, x, dev) = match plan.fixed {
+            Some(f) => f,
+            None => {
+                let m = model(&self.chain, &plan.free, &Self::masked(seed, &plan.free));
+                match detect_position(&m.axes, self.tolerance) {
+                    Some((pr, dev)) => (pr, m.tool_p, dev),
+                    None => return,
+                }
+            }
+        };
+        let mut buf = Buf::new([T::zero(); 3]);
+        solve_position(&prepared, &x, p, plan.free.map(|i| seed[i]), &mut buf);
+        let polish = dev > exact();
+        for m in buf.as_slice() {
+            let mut q = *seed;
+            for (k, &i) in plan.free.iter().enumerate() {
+                q[i] = m[k];
+            }
+            if polish && !self.polish(&[], &mut q, &Matrix3::identity(), Some(p), Some(&plan.free)) {
+                continue;
+            }
+            if self.wrap(&mut q, seed) {
+                out.push_unique(q, same());
+            }
+        }
+    }
+
+    /// Newton's method on the true chain, Levenberg–Marquardt damped when a step makes things worse
+    /// (near a singularity): the pose (`free6` non-empty) or the position (`free3`) of the tool.
+    /// Returns whether the result meets the target to [`accept`].
+    fn polish(
+        &self,
+        free6: &[usize],
+        q: &mut SVector<T, N>,
+        r: &Matrix3<T>,
+        p: Option<&Vector3<T>>,
+        free3: Option<&[usize; 3]>,
+    ) -> bool {
+        let Some(p) = p else { return false };
+        let half: T = cv(0.5);
+        // The error rows (position; rotation as the vector part of R_target R^T, exact at 0).
+        let error = |q: &SVector<T, N>| -> (SVector<T, 6>, bool) {
+            let pose = self.chain.fk_matrix(q);
+            let dp = p - pose.translation.vector;
+            if free3.is_some() {
+                return (SVector::<T, 6>::new(dp.x, dp.y, dp.z, T::zero(), T::zero(), T::zero()), true);
+            }
+            let m = r * pose.rotation.matrix().transpose();
+            let dr = Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]) * half;
+            (SVector::<T, 6>::new(dp.x, dp.y, dp.z, dr.x, dr.y, dr.z), m.trace() > T::one())
+        };
+        let met = |e: &SVector<T, 6>, aligned: bool, tol: T| {
+            aligned && e.fixed_rows::<3>(0).norm() <= tol && e.fixed_rows::<3>(3).norm() <= tol
+        };
+        let (mut e, mut aligned) = error(q);
+        for _ in 0..40 {
+            if met(&e, aligned, tight()) {
+                return true;
+            }
+            let j = self.chain.jacobian(q);
+            let mut d = SVector::<T, N>::zeros();
+            if let Some(f3) = free3 {
+                let a = SMatrix::<T, 3, 3>::from_fn(|row, col| j[(row, f3[col])]);
+                let Some(x) = a.lu().solve(&e.fixed_rows::<3>(0).into_owned()) else { return false };
+                for (k, &i) in f3.iter().enumerate() {
+                    d[i] = x[k];
+                }
+            } else {
+                let a = SMatrix::<T, 6, 6>::from_fn(|row, col| j[(row, free6[col])]);
+                let Some(x) = a.lu().solve(&e) else { return false };
+                for (k, &i) in free6.iter().enumerate() {
+                    d[i] = x[k];
+                }
+            }
+            // Newton's step, halved until the error falls (near a singularity the full step
+            // overshoots).
+            let mut t = T::one();
+            let mut improved = false;
+            for _ in 0..20 {
+                let trial = *q + d * t;
+                let (e2, aligned2) = error(&trial);
+                if e2.norm() < e.norm() || (aligned2 && !aligned) {
+                    *q = trial;
+                    e = e2;
+                    aligned = aligned2;
+                    improved = true;
+                    break;
+                }
+                t *= half;
+            }
+            if !improved {
+                break;
+            }
+        }
+        met(&e, aligned, accept())
+    }
+
+    /// Moves every revolute joint by whole turns to its equivalent nearest `seed` within the limits;
+    /// `false` if some joint has no equivalent within them.
+    fn wrap(&self, q: &mut SVector<T, N>, seed: &SVector<T, N>) -> bool {
+        let turn = T::two_pi();
+        for (i, joint) in self.chain.joints().iter().enumerate() {
+            let limits = joint.limits();
+            if !q[i].is_finite() {
+                return false;
+            }
+            if joint.kind() == JointKind::Prismatic {
+                if !limits.contains(q[i]) {
+                    return false;
+                }
+                continue;
+            }
+            let x = q[i] + ((seed[i] - q[i]) / turn).round() * turn;
+            let candidates = if seed[i] >= x { [x, x + turn, x - turn] } else { [x, x - turn, x + turn] };
+            match candidates.into_iter().find(|&c| limits.contains(c)) {
+                Some(c) => q[i] = c,
+                None => return false,
+            }
+        }
+        true
+    }
+
+    /// Solutions with the locked joint `lock` at `v` (the others at the seed's values).
+    fn all_with(&self, target: &Goal<T>, seed: &SVector<T, N>, lock: Option<(usize, T)>) -> Solutions<T, N> {
+        let mut s = *seed;
+        if let Some((i, v)) = lock {
+            s[i] = v;
+        }
+        let mut out = Solutions::empty();
+        match target {
+            Goal::Pose(r, p) => {
+                if let Some(plan) = &self.pose {
+                    self.pose_at(plan, r, p, &s, &mut out);
+                }
+            }
+            Goal::Position(p) => {
+                if let Some(plan) = &self.position {
+                    self.position_at(plan, p, &s, &mut out);
+                }
+            }
+        }
+        out
+    }
+}
+
+/// What the solver aims at, reduced to what the closed forms use.
+enum Goal<T: nalgebra::Scalar> {
+    Pose(Matrix3<T>, Vector3<T>),
+    Position(Vector3<T>),
+}
+
+fn family_of<T: RealField + Copy>(p: &Prepared6<T>) -> Family {
+    match (&p.family, p.reversed.is_some()) {
+        (model::Pose6::Wrist { .. }, false) => Family::SphericalWrist,
+        (model::Pose6::Wrist { .. }, true) => Family::SphericalShoulder,
+        (model::Pose6::Parallel { .. }, false) => Family::ThreeParallel,
+        (model::Pose6::Parallel { .. }, true) => Family::ThreeParallelReversed,
+    }
+}
+
+fn finite_iso<T: RealField + Copy>(iso: &Isometry3<T>) -> bool {
+    iso.translation.vector.iter().chain(iso.rotation.coords.iter()).all(|x| x.is_finite())
+}
+
+/// Samples of a locked joint's range for the search, at most this many.
+const SEARCH_SAMPLES: usize = 256;
+
+/// The closed form as an [`IkSolver`]: the solution nearest the seed within the limits.
+///
+/// Pose targets (`Pose`, and `WeightedPose` with any orientation weight) use [`Analytic::solve_all`];
+/// position targets (`Position`, `PositionZeroRotation`, and `WeightedPose` with zero orientation
+/// weights) use [`Analytic::solve_position_all`]. The weights do not matter otherwise: every solution
+/// meets the target exactly. When a redundant chain has no solution within the limits with the locked
+/// joint at the seed's value, the locked joint's range is searched, nearest values first, on 256
+/// evenly spaced values (the whole range for a bounded joint, a turn either side of the seed for a
+/// continuous one), and the first that admits solutions gives the answer. The observer is never
+/// called (nothing iterates); [`IkSolver::settings`] are the defaults, which this solver does not
+/// use. The returned [`Solution`] has 0 iterations and 0 restarts.
+///
+/// # Errors
+/// - [`IkError::NonFiniteTarget`], [`IkError::NonFiniteSeed`], [`IkError::InvalidWeights`] for bad
+///   input;
+/// - [`IkError::InvalidSettings`] when `chain` is not the chain the solver was built for, or the
+///   chain has no closed form for the target's kind (a pose target on the excavator);
+/// - [`IkError::NotConverged`] when no solution within the limits exists (an unreachable target):
+///   `best` is the seed, clamped into the limits, with its errors.
+///
+/// ```
+/// use kin_analytic::Analytic;
+/// use kin_ik::{IkSolver, Target};
+/// use nalgebra::SVector;
+///
+/// let ur5 = kin_robots::ur5::<f64>();
+/// let solvers: Vec<Box<dyn IkSolver<f64, 6>>> = vec![Box::new(Analytic::new(&ur5)?)];
+/// let q = SVector::<f64, 6>::new(0.1, -1.2, 1.4, -0.3, 1.1, 0.5);
+/// let sol = solvers[0].solve(&ur5, &Target::Pose(ur5.fk(&q)), &(q * 0.9)).unwrap();
+/// assert!(sol.position_error < 1e-10 && sol.orientation_error < 1e-10);
+/// # Ok::<(), kin_analytic::NotSolvable>(())
+/// ```
+impl<T: RealField + Copy, const N: usize> IkSolver<T, N> for Analytic<T, N> {
+    fn solve_observed(
+        &self,
+        chain: &Chain<T, N>,
+        target: &Target<T>,
+        seed: &SVector<T, N>,
+        _observer: &mut dyn Observer<T, N>,
+    ) -> Result<Solution<T, N>, IkError<T, N>> {
+        if !target.is_finite() {
+            return Err(IkError::NonFiniteTarget);
+        }
+        if let Some(joint) = seed.iter().position(|x| !x.is_finite()) {
+            return Err(IkError::NonFiniteSeed { joint });
+        }
+        if *chain != self.chain {
+            return Err(IkError::InvalidSettings("the analytic solver was built for another chain"));
+        }
+        let pose_goal =
+            |iso: &Isometry3<T>| Goal::Pose(iso.rotation.to_rotation_matrix().into_inner(), iso.translation.vector);
+        let goal = match target {
+            Target::Pose(iso) => pose_goal(iso),
+            Target::Position(p) | Target::PositionZeroRotation(p) => Goal::Position(p.coords),
+            Target::WeightedPose { pose, weights } => {
+                if weights.iter().any(|w| *w < T::zero()) || weights.iter().all(|w| *w == T::zero()) {
+                    return Err(IkError::InvalidWeights);
+                }
+                if weights.fixed_rows::<3>(3).iter().all(|w| *w == T::zero()) {
+                    Goal::Position(pose.translation.vector)
+                } else {
+                    pose_goal(pose)
+                }
+            }
+        };
+        let (solvable, locked) = match &goal {
+            Goal::Pose(..) => (self.pose.is_some(), self.pose.map(|p| p.free.to_vec())),
+            Goal::Position(_) => (self.position.is_some(), self.position.map(|p| p.free.to_vec())),
+        };
+        if !solvable {
+            return Err(IkError::InvalidSettings(match goal {
+                Goal::Pose(..) => "the analytic solver has no closed form for pose targets on this chain",
+                Goal::Position(_) => "the analytic solver has no closed form for position targets on this chain",
+            }));
+        }
+        let seed_c = chain.clamp_to_limits(seed);
+        let found = self.all_with(&goal, &seed_c, None);
+        if let Some(q) = found.nearest(seed) {
+            return Ok(Solution::evaluate(chain, target, *q));
+        }
+        // One locked joint: search its range, nearest values first.
+        let free = locked.unwrap_or_default();
+        let locked: Vec<usize> = (0..N).filter(|i| !free.contains(i)).collect();
+        if let [i] = locked[..] {
+            let s = seed_c[i];
+            let (lo, hi) = match chain.joints()[i].limits() {
+                Limits::Bounded { lower, upper } => (lower, upper),
+                Limits::Continuous => (s - T::pi(), s + T::pi()),
+            };
+            let step = (hi - lo) / cv((SEARCH_SAMPLES - 1) as f64);
+            let mut values: Vec<T> = (0..SEARCH_SAMPLES).map(|k| lo + step * cv(k as f64)).collect();
+            values.sort_by(|a, b| (*a - s).abs().partial_cmp(&(*b - s).abs()).unwrap_or(core::cmp::Ordering::Equal));
+            for v in values {
+                let found = self.all_with(&goal, &seed_c, Some((i, v)));
+                if let Some(q) = found.nearest(seed) {
+                    return Ok(Solution::evaluate(chain, target, *q));
+                }
+            }
+        }
+        Err(IkError::NotConverged { best: Solution::evaluate(chain, target, seed_c) })
+    }
+
+    fn settings(&self) -> &Settings {
+        &self.settings
+    }
+}

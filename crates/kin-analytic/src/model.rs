@@ -1,0 +1,471 @@
+//! The chain as joint axes (lines) at a reference configuration, the family each closed form needs,
+//! and the closed forms themselves.
+//!
+//! About a reference configuration `q0`, forward kinematics is the product of exponentials
+//! `T(q) = M_1(q_1 - q0_1) ... M_N(q_N - q0_N) T(q0)`, where `M_i(t)` turns by `t` about (or slides by
+//! `t` along) joint i's axis as it lies at `q0` (Brockett 1984). Locked joints keep `q0`, so their
+//! factors are the identity and only the free joints' axes appear.
+
+use kin_core::{Chain, JointKind};
+use nalgebra::{Matrix3, Point3, RealField, SVector, Vector3};
+
+use crate::subproblems::{Roots, or_seed, quadratic, rotate, rotation, rounding_slack, sp1, sp3, sp4};
+
+/// A joint axis at the reference configuration: a point on it, its unit direction, its kind.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Axis<T: nalgebra::Scalar> {
+    pub o: Vector3<T>,
+    pub h: Vector3<T>,
+    pub prismatic: bool,
+}
+
+/// `M` free joints' axes and the tool pose at the reference configuration.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Model<T: nalgebra::Scalar, const M: usize> {
+    pub axes: [Axis<T>; M],
+    pub tool_r: Matrix3<T>,
+    pub tool_p: Vector3<T>,
+}
+
+/// The model of the joints `free` of `chain` about `q0` (the locked joints' values are taken from it).
+pub(crate) fn model<T: RealField + Copy, const N: usize, const M: usize>(
+    chain: &Chain<T, N>,
+    free: &[usize; M],
+    q0: &SVector<T, N>,
+) -> Model<T, M> {
+    let frames = chain.link_frames_matrix(q0);
+    let tool = match frames.last() {
+        Some(last) => {
+            let t = chain.tool();
+            (
+                last.rotation.matrix() * t.rotation.to_rotation_matrix().matrix(),
+                (last * Point3::from(t.translation.vector)).coords,
+            )
+        }
+        None => (Matrix3::identity(), Vector3::zeros()),
+    };
+    let axes = free.map(|i| {
+        let f = &frames[i];
+        Axis {
+            o: f.translation.vector,
+            h: f.rotation.matrix().column(2).into_owned(),
+            prismatic: chain.joints()[i].kind() == JointKind::Prismatic,
+        }
+    });
+    Model { axes, tool_r: tool.0, tool_p: tool.1 }
+}
+
+/// A fixed-capacity list.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Buf<E, const C: usize> {
+    pub n: usize,
+    pub v: [E; C],
+}
+
+impl<E: Copy, const C: usize> Buf<E, C> {
+    pub fn new(fill: E) -> Self {
+        Buf { n: 0, v: [fill; C] }
+    }
+    pub fn push(&mut self, e: E) {
+        if self.n < C {
+            self.v[self.n] = e;
+            self.n += 1;
+        }
+    }
+    pub fn as_slice(&self) -> &[E] {
+        &self.v[..self.n]
+    }
+}
+
+fn cv<T: RealField + Copy>(x: f64) -> T {
+    nalgebra::convert(x)
+}
+
+/// `|a x b|`: the sine of the angle between two unit directions.
+fn sin_between<T: RealField + Copy>(a: &Vector3<T>, b: &Vector3<T>) -> T {
+    a.cross(b).norm()
+}
+
+/// The closest points of two non-parallel lines: their distance and midpoint.
+fn closest<T: RealField + Copy>(a: &Axis<T>, b: &Axis<T>) -> (T, Vector3<T>) {
+    let w0 = a.o - b.o;
+    let bb = a.h.dot(&b.h);
+    let d = a.h.dot(&w0);
+    let e = b.h.dot(&w0);
+    let den = T::one() - bb * bb;
+    let s = (bb * e - d) / den;
+    let t = (e - bb * d) / den;
+    let pa = a.o + a.h * s;
+    let pb = b.o + b.h * t;
+    ((pa - pb).norm(), (pa + pb) * cv::<T>(0.5))
+}
+
+/// Distance from `x` to the line of `a`.
+fn distance_to<T: RealField + Copy>(a: &Axis<T>, x: &Vector3<T>) -> T {
+    let v = x - a.o;
+    (v - a.h * a.h.dot(&v)).norm()
+}
+
+/// The point nearest (least squares) to three lines, and its largest distance to one of them.
+fn meet3<T: RealField + Copy>(ax: [&Axis<T>; 3]) -> Option<(Vector3<T>, T)> {
+    let mut a = Matrix3::zeros();
+    let mut b = Vector3::zeros();
+    for x in ax {
+        let p = Matrix3::identity() - x.h * x.h.transpose();
+        a += p;
+        b += p * x.o;
+    }
+    let w = a.try_inverse()? * b;
+    let dev = ax.iter().map(|x| distance_to(x, &w)).fold(T::zero(), |m, d| m.max(d));
+    Some((w, dev))
+}
+
+/// A unit vector normal to the unit vector `h`.
+fn normal_to<T: RealField + Copy>(h: &Vector3<T>) -> Vector3<T> {
+    let other = if h.x.abs() < cv(0.6) { Vector3::x() } else { Vector3::y() };
+    h.cross(&other).normalize()
+}
+
+fn sign<T: RealField + Copy>(x: T) -> T {
+    if x < T::zero() { -T::one() } else { T::one() }
+}
+
+/// How a 3-joint position problem `M_1 M_2 M_3 x = p` decomposes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum PositionCase {
+    /// Axes 1 and 2 meet (both revolute; joint 3 revolute or prismatic): subproblem 3, then 2.
+    FirstMeetsSecond,
+    /// Axes 2 and 3 meet (both revolute; joint 1 revolute or prismatic): subproblem 3, then 2.
+    SecondMeetsThird,
+    /// Axes 2 and 3 parallel (all revolute): subproblem 4, 3, then 1.
+    SecondParallelThird,
+    /// Axes 1 and 2 parallel (both revolute; joint 3 revolute or prismatic): subproblem 4, 3, then 1.
+    FirstParallelSecond,
+}
+
+/// A 3-joint position problem snapped onto an exact member of its case.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Position3<T: nalgebra::Scalar> {
+    pub case: PositionCase,
+    pub ax: [Axis<T>; 3],
+    /// How far past a boundary (relative, in cosines) a root still counts, clamped onto it: rounding
+    /// on an exact chain, more on a snapped one, whose boundary is not quite the true chain's.
+    pub slack: T,
+}
+
+/// Detects the position case of three axes within `tol` (metres and radians), the one that needs the
+/// smallest snap; returns it snapped and the snap's size.
+pub(crate) fn detect_position<T: RealField + Copy>(ax: &[Axis<T>; 3], tol: T) -> Option<(Position3<T>, T)> {
+    let mut best: Option<(Position3<T>, T)> = None;
+    let mut offer = |p: Position3<T>, dev: T| {
+        if best.as_ref().is_none_or(|(_, d)| dev < *d) {
+            best = Some((p, dev));
+        }
+    };
+    let r = |i: usize| !ax[i].prismatic;
+    // A pair must be clearly non-parallel for the subproblems it feeds to be well conditioned.
+    let apart = tol * cv(10.0);
+    for (i, case) in [(0, PositionCase::FirstMeetsSecond), (1, PositionCase::SecondMeetsThird)] {
+        if r(i) && r(i + 1) && sin_between(&ax[i].h, &ax[i + 1].h) > apart {
+            let (dist, mid) = closest(&ax[i], &ax[i + 1]);
+            if dist <= tol {
+                let mut s = *ax;
+                s[i].o = mid;
+                s[i + 1].o = mid;
+                offer(Position3 { case, ax: s, slack: rounding_slack() }, dist);
+            }
+        }
+    }
+    if r(0) && r(1) && r(2) && sin_between(&ax[1].h, &ax[2].h) <= tol && sin_between(&ax[0].h, &ax[1].h) > apart {
+        let mut s = *ax;
+        s[2].h = ax[1].h * sign(ax[1].h.dot(&ax[2].h));
+        offer(
+            Position3 { case: PositionCase::SecondParallelThird, ax: s, slack: rounding_slack() },
+            sin_between(&ax[1].h, &ax[2].h),
+        );
+    }
+    if r(0) && r(1) && sin_between(&ax[0].h, &ax[1].h) <= tol {
+        // Joint 3 must move the point across the common direction, or the height equation says nothing.
+        let ok =
+            if ax[2].prismatic { ax[0].h.dot(&ax[2].h).abs() > apart } else { sin_between(&ax[0].h, &ax[2].h) > apart };
+        if ok {
+            let mut s = *ax;
+            s[1].h = ax[0].h * sign(ax[0].h.dot(&ax[1].h));
+            offer(
+                Position3 { case: PositionCase::FirstParallelSecond, ax: s, slack: rounding_slack() },
+                sin_between(&ax[0].h, &ax[1].h),
+            );
+        }
+    }
+    best.map(|(mut p, dev)| {
+        p.slack = slack_for(dev);
+        (p, dev)
+    })
+}
+
+/// The boundary slack for a snap of `dev`.
+pub(crate) fn slack_for<T: RealField + Copy>(dev: T) -> T {
+    rounding_slack::<T>().max(dev * cv(100.0))
+}
+
+/// `M(t) x` for one axis.
+#[inline(always)]
+fn apply<T: RealField + Copy>(a: &Axis<T>, t: T, x: &Vector3<T>) -> Vector3<T> {
+    if a.prismatic { x + a.h * t } else { a.o + rotate(&a.h, t.sin_cos(), &(x - a.o)) }
+}
+
+/// `M(t)^-1 x` for one axis.
+#[inline(always)]
+fn unapply<T: RealField + Copy>(a: &Axis<T>, t: T, x: &Vector3<T>) -> Vector3<T> {
+    apply(a, -t, x)
+}
+
+/// Every `(q1, q2, q3)` with `M_1 M_2 M_3 x = p` on the snapped problem; `seed` fills continua.
+pub(crate) fn solve_position<T: RealField + Copy>(
+    pr: &Position3<T>,
+    x: &Vector3<T>,
+    p: &Vector3<T>,
+    seed: [T; 3],
+    out: &mut Buf<[T; 3], 4>,
+) {
+    let [a1, a2, a3] = &pr.ax;
+    let sl = pr.slack;
+    match pr.case {
+        PositionCase::FirstMeetsSecond => {
+            let s = a1.o;
+            let rho = (p - s).norm();
+            let q3s = if a3.prismatic {
+                let xs = x - s;
+                quadratic(a3.h.dot(&xs), xs.norm_squared() - rho * rho, sl)
+            } else {
+                or_seed(sp3(&a3.h, &(x - a3.o), &(s - a3.o), rho, sl), seed[2])
+            };
+            for &q3 in q3s.as_slice() {
+                let y = apply(a3, q3, x) - s;
+                let q2s = or_seed(sp4(&a1.h, &a2.h, &y, a1.h.dot(&(p - s)), sl), seed[1]);
+                for &q2 in q2s.as_slice() {
+                    let z = rotate(&a2.h, q2.sin_cos(), &y);
+                    let q1 = sp1(&a1.h, &z, &(p - s)).unwrap_or(seed[0]);
+                    out.push([q1, q2, q3]);
+                }
+            }
+        }
+        PositionCase::SecondMeetsThird => {
+            let s = a2.o;
+            let rho = (x - s).norm();
+            let q1s = if a1.prismatic {
+                let ps = p - s;
+                quadratic(-a1.h.dot(&ps), ps.norm_squared() - rho * rho, sl)
+            } else {
+                or_seed(sp3(&a1.h, &(s - a1.o), &(p - a1.o), rho, sl), seed[0])
+            };
+            let xs = x - s;
+            for &q1 in q1s.as_slice() {
+                let p1 = unapply(a1, q1, p) - s;
+                let q3s = or_seed(sp4(&a2.h, &a3.h, &xs, a2.h.dot(&p1), sl), seed[2]);
+                for &q3 in q3s.as_slice() {
+                    let z = rotate(&a3.h, q3.sin_cos(), &xs);
+                    let q2 = sp1(&a2.h, &z, &p1).unwrap_or(seed[1]);
+                    out.push([q1, q2, q3]);
+                }
+            }
+        }
+        PositionCase::SecondParallelThird => {
+            let h = a2.h;
+            let q1s = or_seed(sp4(&(p - a1.o), &a1.h, &h, h.dot(&(x - a1.o)), sl), seed[0]);
+            for &q1 in q1s.as_slice() {
+                let p1 = unapply(a1, q1, p);
+                let rho = (p1 - a2.o).norm();
+                let q3s = or_seed(sp3(&a3.h, &(x - a3.o), &(a2.o - a3.o), rho, sl), seed[2]);
+                for &q3 in q3s.as_slice() {
+                    let y = apply(a3, q3, x);
+                    let q2 = sp1(&h, &(y - a2.o), &(p1 - a2.o)).unwrap_or(seed[1]);
+                    out.push([q1, q2, q3]);
+                }
+            }
+        }
+        PositionCase::FirstParallelSecond => {
+            let h = a1.h;
+            let q3s = if a3.prismatic {
+                // h . (x + t h3) = h . p.
+                Roots::one(h.dot(&(p - x)) / h.dot(&a3.h))
+            } else {
+                or_seed(sp4(&h, &a3.h, &(x - a3.o), h.dot(&(p - a3.o)), sl), seed[2])
+            };
+            let rho = (p - a1.o).norm();
+            for &q3 in q3s.as_slice() {
+                let y = apply(a3, q3, x);
+                let q2s = or_seed(sp3(&a2.h, &(y - a2.o), &(a1.o - a2.o), rho, sl), seed[1]);
+                for &q2 in q2s.as_slice() {
+                    let z = apply(a2, q2, &y) - a1.o;
+                    let q1 = sp1(&h, &z, &(p - a1.o)).unwrap_or(seed[0]);
+                    out.push([q1, q2, q3]);
+                }
+            }
+        }
+    }
+}
+
+/// How a 6-joint pose problem decomposes.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Pose6<T: nalgebra::Scalar> {
+    /// Axes 4, 5, 6 revolute and meeting in `w`; the position of `w` is a 3-joint problem.
+    Wrist { position: Position3<T>, w: Vector3<T>, h: [Vector3<T>; 3], e6: Vector3<T> },
+    /// Axes 2, 3, 4 parallel (along `ax[1].h`), axes 5 and 6 meeting in `p56`; all revolute.
+    Parallel { ax: [Axis<T>; 6], p56: Vector3<T>, e: Vector3<T> },
+}
+
+/// A 6-joint problem ready to solve: the family, the tool pose of the model it is written for, and,
+/// when that model is the reversed chain, the forward model's tool pose (to turn targets around).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Prepared6<T: nalgebra::Scalar> {
+    pub family: Pose6<T>,
+    pub tool_r: Matrix3<T>,
+    pub tool_p: Vector3<T>,
+    pub reversed: Option<(Matrix3<T>, Vector3<T>)>,
+    /// The size of the snap onto the exact family member (0 for an exact chain).
+    pub deviation: T,
+}
+
+fn detect_forward<T: RealField + Copy>(m: &Model<T, 6>, tol: T) -> Option<(Pose6<T>, T)> {
+    let ax = &m.axes;
+    let apart = tol * cv(10.0);
+    let mut best: Option<(Pose6<T>, T)> = None;
+    let revolute = |r: core::ops::Range<usize>| ax[r].iter().all(|a| !a.prismatic);
+    if revolute(3..6)
+        && sin_between(&ax[3].h, &ax[4].h) > apart
+        && sin_between(&ax[4].h, &ax[5].h) > apart
+        && let Some((w, dev)) = meet3([&ax[3], &ax[4], &ax[5]])
+        && dev <= tol
+        && let Some((position, pdev)) = detect_position(&[ax[0], ax[1], ax[2]], tol)
+    {
+        let fam = Pose6::Wrist { position, w, h: [ax[3].h, ax[4].h, ax[5].h], e6: normal_to(&ax[5].h) };
+        best = Some((fam, dev.max(pdev)));
+    }
+    if revolute(0..6) {
+        let h = ax[1].h;
+        let par = sin_between(&h, &ax[2].h).max(sin_between(&h, &ax[3].h));
+        if par <= tol
+            && sin_between(&ax[0].h, &h) > apart
+            && sin_between(&ax[4].h, &h) > apart
+            && sin_between(&ax[4].h, &ax[5].h) > apart
+        {
+            let (dist, p56) = closest(&ax[4], &ax[5]);
+            let dev = par.max(dist);
+            if dist <= tol && best.as_ref().is_none_or(|(_, d)| dev < *d) {
+                let mut s = *ax;
+                s[2].h = h * sign(h.dot(&ax[2].h));
+                s[3].h = h * sign(h.dot(&ax[3].h));
+                best = Some((Pose6::Parallel { ax: s, p56, e: normal_to(&h) }, dev));
+            }
+        }
+    }
+    best
+}
+
+/// The family of a 6-joint model within `tol`: forward or through the reversed chain, the smaller snap.
+pub(crate) fn detect6<T: RealField + Copy>(m: &Model<T, 6>, tol: T) -> Option<Prepared6<T>> {
+    let forward = detect_forward(m, tol).map(|(family, deviation)| Prepared6 {
+        family,
+        tool_r: m.tool_r,
+        tool_p: m.tool_p,
+        reversed: None,
+        deviation,
+    });
+    let mut axes = m.axes;
+    axes.reverse();
+    let rev = Model { axes, tool_r: Matrix3::identity(), tool_p: Vector3::zeros() };
+    let backward = detect_forward(&rev, tol).map(|(family, deviation)| Prepared6 {
+        family,
+        tool_r: Matrix3::identity(),
+        tool_p: Vector3::zeros(),
+        reversed: Some((m.tool_r, m.tool_p)),
+        deviation,
+    });
+    match (forward, backward) {
+        (Some(f), Some(b)) => Some(if b.deviation < f.deviation { b } else { f }),
+        (f, b) => f.or(b),
+    }
+}
+
+/// Every 6-joint solution of the target `(r, p)` (model order, model joint values); `seed` (model
+/// order) fills continua.
+pub(crate) fn solve6<T: RealField + Copy>(
+    pr: &Prepared6<T>,
+    r: &Matrix3<T>,
+    p: &Vector3<T>,
+    seed: &[T; 6],
+    out: &mut Buf<[T; 6], 8>,
+) {
+    let (r, p, seed) = match &pr.reversed {
+        None => (*r, *p, *seed),
+        Some((r0, p0)) => {
+            // T' = T(q0) T^-1 is the reversed chain's pose at q' = -(q6, ..., q1).
+            let rr = r0 * r.transpose();
+            let s = [-seed[5], -seed[4], -seed[3], -seed[2], -seed[1], -seed[0]];
+            (rr, p0 - rr * p, s)
+        }
+    };
+    let start = out.n;
+    // The rotation all six joints make: R(q) = R_1 ... R_6, with R(q) R(q0) = R.
+    let rt = r * pr.tool_r.transpose();
+    let sl = slack_for(pr.deviation);
+    match &pr.family {
+        Pose6::Wrist { position, w, h, e6 } => {
+            let pw = rt * (w - pr.tool_p) + p;
+            let mut pos = Buf::new([T::zero(); 3]);
+            let position = Position3 { slack: sl, ..*position };
+            solve_position(&position, w, &pw, [seed[0], seed[1], seed[2]], &mut pos);
+            for q in pos.as_slice() {
+                let mut r123 = Matrix3::<T>::identity();
+                for (a, &t) in position.ax.iter().zip(q) {
+                    if !a.prismatic {
+                        r123 *= rotation(&a.h, t.sin_cos());
+                    }
+                }
+                let r36 = r123.transpose() * rt;
+                let [h4, h5, h6] = h;
+                let t6 = r36 * h6;
+                for &q5 in or_seed(sp4(h4, h5, h6, h4.dot(&t6), sl), seed[4]).as_slice() {
+                    let sc5 = q5.sin_cos();
+                    let q4 = sp1(h4, &rotate(h5, sc5, h6), &t6).unwrap_or(seed[3]);
+                    let r45 = rotation(h4, q4.sin_cos()) * rotation(h5, sc5);
+                    let q6 = sp1(h6, e6, &(r45.transpose() * r36 * e6)).unwrap_or(seed[5]);
+                    out.push([q[0], q[1], q[2], q4, q5, q6]);
+                }
+            }
+        }
+        Pose6::Parallel { ax, p56, e } => {
+            let h = ax[1].h;
+            let (o1, o2, o3, o4) = (ax[0].o, ax[1].o, ax[2].o, ax[3].o);
+            let (h1, h3, h5, h6) = (ax[0].h, ax[2].h, ax[4].h, ax[5].h);
+            let s3 = sign(h.dot(&h3));
+            let s4 = sign(h.dot(&ax[3].h));
+            let pw = rt * (p56 - pr.tool_p) + p;
+            for &q1 in or_seed(sp4(&(pw - o1), &h1, &h, h.dot(&(p56 - o1)), sl), seed[0]).as_slice() {
+                let r1 = rotation(&h1, q1.sin_cos());
+                let g = r1.transpose() * rt;
+                for &q5 in or_seed(sp4(&h, &h5, &h6, h.dot(&(g * h6)), sl), seed[4]).as_slice() {
+                    let r5 = rotation(&h5, q5.sin_cos());
+                    let q6 = sp1(&h6, &(g.transpose() * h), &(r5.transpose() * h)).unwrap_or(seed[5]);
+                    let r6 = rotation(&h6, q6.sin_cos());
+                    let r234 = g * r6.transpose() * r5.transpose();
+                    let theta = sp1(&h, e, &(r234 * e)).unwrap_or_else(T::zero);
+                    let p1 = o1 + r1.transpose() * (pw - o1);
+                    let z = p1 - o2 - r234 * (p56 - o4);
+                    for &q3 in or_seed(sp3(&h3, &(o4 - o3), &(o2 - o3), z.norm(), sl), seed[2]).as_slice() {
+                        let y = (o3 - o2) + rotate(&h3, q3.sin_cos(), &(o4 - o3));
+                        let q2 = sp1(&h, &y, &z).unwrap_or(seed[1]);
+                        let q4 = s4 * (theta - q2 - s3 * q3);
+                        out.push([q1, q2, q3, q4, q5, q6]);
+                    }
+                }
+            }
+        }
+    }
+    if pr.reversed.is_some() {
+        for q in &mut out.v[start..out.n] {
+            *q = [-q[5], -q[4], -q[3], -q[2], -q[1], -q[0]];
+        }
+    }
+}
