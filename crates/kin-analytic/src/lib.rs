@@ -222,7 +222,8 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                 None => false,
             });
             if let (true, Some(family)) = (ok, family) {
-                let fixed = if N == 6 { detect6(&model(chain, &free, &SVector::zeros()), tol) } else { None };
+                let fixed =
+                    if tail_locked(&free) { detect6(&model(chain, &free, &SVector::zeros()), tol) } else { None };
                 return Some(PosePlan { free, fixed, family });
             }
         }
@@ -236,7 +237,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                 detect_position(&m.axes, tol).is_some()
             });
             if ok {
-                let fixed = if N == 3 {
+                let fixed = if tail_locked(&free) {
                     let m = model(chain, &free, &SVector::zeros());
                     detect_position(&m.axes, tol).map(|(p, dev)| (p, m.tool_p, dev))
                 } else {
@@ -340,6 +341,11 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
         out: &mut Solutions<T, N>,
     ) {
         let prepared = match plan.fixed {
+            // Only the tool moves with joints locked after the free ones.
+            Some(f) if N > 6 => {
+                let tool = self.chain.fk_matrix(&Self::masked(seed, &plan.free));
+                f.with_tool(*tool.rotation.matrix(), tool.translation.vector)
+            }
             Some(f) => f,
             None => match detect6(&model(&self.chain, &plan.free, &Self::masked(seed, &plan.free)), self.tolerance) {
                 Some(f) => f,
@@ -408,6 +414,9 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
 
     fn position_at(&self, plan: &PositionPlan<T>, p: &Vector3<T>, seed: &SVector<T, N>, out: &mut Solutions<T, N>) {
         let (prepared, x, dev) = match plan.fixed {
+            Some((pr, _, dev)) if N > 3 => {
+                (pr, self.chain.fk_matrix(&Self::masked(seed, &plan.free)).translation.vector, dev)
+            }
             Some(f) => f,
             None => {
                 let m = model(&self.chain, &plan.free, &Self::masked(seed, &plan.free));
@@ -558,6 +567,49 @@ enum Goal<T: nalgebra::Scalar> {
     Position(Vector3<T>),
 }
 
+/// The `samples` values `lo + k step`, nearest to `s` first (no allocation, no sort: a walk outward
+/// from the sample nearest `s`, taking the nearer of the two next candidates).
+fn outward<T: RealField + Copy>(lo: T, step: T, samples: usize, s: T) -> impl Iterator<Item = T> {
+    let at = move |k: usize| lo + step * cv(k as f64);
+    let centre = if step > T::zero() { ((s - lo) / step).round() } else { T::zero() };
+    let c = num_index(centre, samples);
+    // Next below (exclusive) and next above (inclusive).
+    let (mut down, mut up) = (c, c);
+    core::iter::from_fn(move || {
+        let below = if down > 0 { Some(down - 1) } else { None };
+        let above = if up < samples { Some(up) } else { None };
+        let take_up = match (below, above) {
+            (Some(b), Some(a)) => (at(a) - s).abs() <= (s - at(b)).abs(),
+            (None, Some(_)) => true,
+            (Some(_), None) => false,
+            (None, None) => return None,
+        };
+        if take_up {
+            up += 1;
+            above.map(at)
+        } else {
+            down -= 1;
+            below.map(at)
+        }
+    })
+}
+
+/// `x` (a whole number) as an index in `0..=n`, clamped.
+fn num_index<T: RealField + Copy>(x: T, n: usize) -> usize {
+    let mut k = 0usize;
+    // Joint ranges give at most a few thousand samples: count up (no float-to-int cast in RealField).
+    while k < n && cv::<T>(k as f64 + 0.5) < x {
+        k += 1;
+    }
+    k
+}
+
+/// Whether the free joints come first and every locked joint after them: then the free axes do not
+/// move with the locked joints, only the tool does.
+fn tail_locked(free: &[usize]) -> bool {
+    free.iter().enumerate().all(|(k, &i)| k == i)
+}
+
 fn family_of<T: RealField + Copy>(p: &Prepared6<T>) -> Family {
     match (&p.family, p.reversed.is_some()) {
         (model::Pose6::Wrist { .. }, false) => Family::SphericalWrist,
@@ -571,8 +623,11 @@ fn finite_iso<T: RealField + Copy>(iso: &Isometry3<T>) -> bool {
     iso.translation.vector.iter().chain(iso.rotation.coords.iter()).all(|x| x.is_finite())
 }
 
-/// Samples of a locked joint's range for the search, at most this many.
-const SEARCH_SAMPLES: usize = 256;
+/// Values of a locked joint's range the search tries: a coarse pass, then a fine one.
+const SEARCH_SAMPLES: [usize; 2] = [33, 1025];
+
+/// Bisections toward the seed's value after the first feasible sample.
+const REFINE_STEPS: usize = 4;
 
 /// The closed form as an [`IkSolver`]: the solution nearest the seed within the limits.
 ///
@@ -580,9 +635,12 @@ const SEARCH_SAMPLES: usize = 256;
 /// position targets (`Position`, `PositionZeroRotation`, and `WeightedPose` with zero orientation
 /// weights) use [`Analytic::solve_position_all`]. The weights do not matter otherwise: every solution
 /// meets the target exactly. When a redundant chain has no solution within the limits with the locked
-/// joint at the seed's value, the locked joint's range is searched, nearest values first, on 256
-/// evenly spaced values (the whole range for a bounded joint, a turn either side of the seed for a
-/// continuous one), and the first that admits solutions gives the answer. The observer is never
+/// joint at the seed's value, the locked joint's range is searched: 33 evenly spaced values (the whole
+/// range for a bounded joint, half a turn either side of the seed for a continuous one), nearest the
+/// seed's value first, then 1025 if none of those admits solutions; from the first value that does,
+/// 4 bisections toward the seed's value keep the nearest value that still does, and its solution
+/// nearest the seed is the answer. (A sampled search: a feasible interval narrower than the finer
+/// spacing can be missed.) The observer is never
 /// called (nothing iterates); [`IkSolver::settings`] are the defaults, which this solver does not
 /// use. The returned [`Solution`] has 0 iterations and 0 restarts.
 ///
@@ -663,13 +721,30 @@ impl<T: RealField + Copy, const N: usize> IkSolver<T, N> for Analytic<T, N> {
                 Limits::Bounded { lower, upper } => (lower, upper),
                 Limits::Continuous => (s - T::pi(), s + T::pi()),
             };
-            let step = (hi - lo) / cv((SEARCH_SAMPLES - 1) as f64);
-            let mut values: Vec<T> = (0..SEARCH_SAMPLES).map(|k| lo + step * cv(k as f64)).collect();
-            values.sort_by(|a, b| (*a - s).abs().partial_cmp(&(*b - s).abs()).unwrap_or(core::cmp::Ordering::Equal));
-            for v in values {
+            let feasible = |v: T| {
                 let found = self.all_with(&goal, &seed_c, Some((i, v)));
-                if let Some(q) = found.nearest(seed) {
-                    return Ok(Solution::evaluate(chain, target, *q));
+                found.nearest(seed).copied()
+            };
+            // Coarse, then fine: evenly spaced values, nearest the seed's first.
+            for samples in SEARCH_SAMPLES {
+                let step = (hi - lo) / cv((samples - 1) as f64);
+                for v in outward(lo, step, samples, s) {
+                    let Some(mut q) = feasible(v) else { continue };
+                    // Bisect toward the seed's value between this value and the infeasible one a
+                    // step nearer the seed, keeping the nearest feasible value found.
+                    let toward = if s > v { (v + step).min(s) } else { (v - step).max(s) };
+                    let (mut good, mut bad) = (v, toward);
+                    for _ in 0..REFINE_STEPS {
+                        let mid = (good + bad) * cv(0.5);
+                        match feasible(mid) {
+                            Some(found) => {
+                                good = mid;
+                                q = found;
+                            }
+                            None => bad = mid,
+                        }
+                    }
+                    return Ok(Solution::evaluate(chain, target, q));
                 }
             }
         }
@@ -678,5 +753,23 @@ impl<T: RealField + Copy, const N: usize> IkSolver<T, N> for Analytic<T, N> {
 
     fn settings(&self) -> &Settings {
         &self.settings
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn outward_visits_every_sample_once_nearest_first() {
+        for (lo, step, n, s) in [(0.0, 0.5, 9, 1.3), (-1.0, 0.25, 5, -3.0), (-1.0, 0.25, 5, 7.0), (0.0, 1.0, 1, 0.0)] {
+            let v: Vec<f64> = outward(lo, step, n, s).collect();
+            assert_eq!(v.len(), n);
+            let mut sorted = v.clone();
+            sorted.sort_by(|a, b| a.partial_cmp(b).unwrap());
+            let expected: Vec<f64> = (0..n).map(|k| lo + step * k as f64).collect();
+            assert_eq!(sorted, expected);
+            assert!(v.windows(2).all(|w| (w[0] - s).abs() <= (w[1] - s).abs() + 1e-12), "{v:?}");
+        }
     }
 }

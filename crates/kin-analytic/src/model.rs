@@ -327,6 +327,17 @@ pub(crate) struct Prepared6<T: nalgebra::Scalar> {
     pub deviation: T,
 }
 
+impl<T: RealField + Copy> Prepared6<T> {
+    /// The same problem with the forward model's tool pose at the reference configuration replaced
+    /// (the free axes unchanged).
+    pub fn with_tool(self, r: Matrix3<T>, p: Vector3<T>) -> Self {
+        match self.reversed {
+            Some(_) => Prepared6 { reversed: Some((r, p)), ..self },
+            None => Prepared6 { tool_r: r, tool_p: p, ..self },
+        }
+    }
+}
+
 fn detect_forward<T: RealField + Copy>(m: &Model<T, 6>, tol: T) -> Option<(Pose6<T>, T)> {
     let ax = &m.axes;
     let apart = tol * cv(10.0);

@@ -192,14 +192,12 @@ fn robot<const N: usize>(o: &Options, name: &str, chain: &Chain<f64, N>, full_po
     }
     let problems = workload::load::<N>(&o.dir, name)?;
     header(name, N, problems.len(), full_pose);
-    kin_rows(
-        chain,
-        &problems,
-        full_pose,
-        &kin_bench::solvers::kin_solvers::<f64, N>(o.restarts, None),
-        o.solver.as_deref(),
-        o.passes,
-    );
+    let mut solvers = kin_bench::solvers::kin_solvers::<f64, N>(o.restarts, None);
+    // The closed form, where the chain has one (`--solver analytic` selects it alone).
+    if let Ok(analytic) = kin_analytic::Analytic::new(chain) {
+        solvers.push(("kin analytic (closed form, nearest solution)", Box::new(analytic)));
+    }
+    kin_rows(chain, &problems, full_pose, &solvers, o.solver.as_deref(), o.passes);
     if o.peer && o.solver.is_none() {
         k_rows(chain, &problems, full_pose, o.restarts);
     }
