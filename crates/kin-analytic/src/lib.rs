@@ -604,6 +604,11 @@ fn num_index<T: RealField + Copy>(x: T, n: usize) -> usize {
     k
 }
 
+/// The one joint outside `free`, when exactly one is.
+fn single_locked<const M: usize, const N: usize>(free: &[usize; M]) -> Option<usize> {
+    if N == M + 1 { (0..N).find(|i| !free.contains(i)) } else { None }
+}
+
 /// Whether the free joints come first and every locked joint after them: then the free axes do not
 /// move with the locked joints, only the tool does.
 fn tail_locked(free: &[usize]) -> bool {
@@ -697,9 +702,9 @@ impl<T: RealField + Copy, const N: usize> IkSolver<T, N> for Analytic<T, N> {
                 }
             }
         };
-        let (solvable, locked) = match &goal {
-            Goal::Pose(..) => (self.pose.is_some(), self.pose.map(|p| p.free.to_vec())),
-            Goal::Position(_) => (self.position.is_some(), self.position.map(|p| p.free.to_vec())),
+        let (solvable, single) = match &goal {
+            Goal::Pose(..) => (self.pose.is_some(), self.pose.and_then(|p| single_locked::<6, N>(&p.free))),
+            Goal::Position(_) => (self.position.is_some(), self.position.and_then(|p| single_locked::<3, N>(&p.free))),
         };
         if !solvable {
             return Err(IkError::InvalidSettings(match goal {
@@ -713,9 +718,7 @@ impl<T: RealField + Copy, const N: usize> IkSolver<T, N> for Analytic<T, N> {
             return Ok(Solution::evaluate(chain, target, *q));
         }
         // One locked joint: search its range, nearest values first.
-        let free = locked.unwrap_or_default();
-        let locked: Vec<usize> = (0..N).filter(|i| !free.contains(i)).collect();
-        if let [i] = locked[..] {
+        if let Some(i) = single {
             let s = seed_c[i];
             let (lo, hi) = match chain.joints()[i].limits() {
                 Limits::Bounded { lower, upper } => (lower, upper),
