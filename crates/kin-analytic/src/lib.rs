@@ -629,10 +629,10 @@ fn finite_iso<T: RealField + Copy>(iso: &Isometry3<T>) -> bool {
 }
 
 /// Values of a locked joint's range the search tries: a coarse pass, then a fine one.
-const SEARCH_SAMPLES: [usize; 2] = [33, 1025];
+const SEARCH_SAMPLES: [usize; 3] = [13, 129, 1025];
 
 /// Bisections toward the seed's value after the first feasible sample.
-const REFINE_STEPS: usize = 4;
+const REFINE_STEPS: usize = 2;
 
 /// The closed form as an [`IkSolver`]: the solution nearest the seed within the limits.
 ///
@@ -640,12 +640,12 @@ const REFINE_STEPS: usize = 4;
 /// position targets (`Position`, `PositionZeroRotation`, and `WeightedPose` with zero orientation
 /// weights) use [`Analytic::solve_position_all`]. The weights do not matter otherwise: every solution
 /// meets the target exactly. When a redundant chain has no solution within the limits with the locked
-/// joint at the seed's value, the locked joint's range is searched: 33 evenly spaced values (the whole
+/// joint at the seed's value, the locked joint's range is searched: 13 evenly spaced values (the whole
 /// range for a bounded joint, half a turn either side of the seed for a continuous one), nearest the
-/// seed's value first, then 1025 if none of those admits solutions; from the first value that does,
-/// 4 bisections toward the seed's value keep the nearest value that still does, and its solution
-/// nearest the seed is the answer. (A sampled search: a feasible interval narrower than the finer
-/// spacing can be missed.) The observer is never
+/// seed's value first, then 129, then 1025 if none of those admits solutions; from the first value
+/// that does, 2 bisections toward the seed's value keep the nearest value that still does, and its
+/// solution nearest the seed is the answer. (A sampled search: a feasible interval narrower than the
+/// finest spacing can be missed.) The observer is never
 /// called (nothing iterates); [`IkSolver::settings`] are the defaults, which this solver does not
 /// use. The returned [`Solution`] has 0 iterations and 0 restarts.
 ///

@@ -91,21 +91,27 @@ fn unreachable_poses_have_no_solutions() {
 
 #[test]
 fn wrist_singularity_returns_the_seeds_split() {
-    // q5 = 0: axes 4 and 6 line up and only q4 + q6 is determined.
-    for (chain, q) in [
-        (kin_robots::puma560::<f64>(), SVector::<f64, 6>::new(0.3, 0.6, -0.9, 0.4, 0.0, -0.2)),
-        (kin_robots::ur5::<f64>(), SVector::<f64, 6>::new(0.3, -1.1, 1.2, 0.4, 0.0, -0.2)),
-    ] {
-        let solver = Analytic::new(&chain).unwrap();
-        let pose = chain.fk(&q);
-        let all = solver.solve_all(&pose, &q);
-        assert!(!all.is_empty());
-        for s in all.iter() {
-            assert!(s.iter().all(|x| x.is_finite()));
-            assert!(meets(&chain, s, &pose, 1e-10), "{s:?}");
+    // q5 = 0: axes 4 and 6 line up and only q4 + q6 is determined; and poses near it. Within about
+    // 1e-8 of the singularity, subproblem 4's acos near 1 resolves q5 only to sqrt(eps) ~ 1.5e-8
+    // (documented): there the pose is met to 1e-7; elsewhere to 1e-10.
+    for q5 in [0.0, 1e-12, 1e-9, 1e-6, -1e-4] {
+        let tol = if q5 == 0.0 || f64::abs(q5) > 1e-8 { 1e-10 } else { 1e-7 };
+        for (chain, q) in [
+            (kin_robots::puma560::<f64>(), SVector::<f64, 6>::new(0.3, 0.6, -0.9, 0.4, q5, -0.2)),
+            (kin_robots::ur5::<f64>(), SVector::<f64, 6>::new(0.3, -1.1, 1.2, 0.4, q5, -0.2)),
+        ] {
+            let solver = Analytic::new(&chain).unwrap();
+            let pose = chain.fk(&q);
+            let all = solver.solve_all(&pose, &q);
+            assert!(!all.is_empty());
+            for s in all.iter() {
+                assert!(s.iter().all(|x| x.is_finite()));
+                assert!(meets(&chain, s, &pose, tol), "q5 = {q5}: {s:?}");
+            }
+            // The seed's own split is among them (or, off the singularity, the seed itself).
+            let nearest = all.iter().map(|s| (s - q).amax()).fold(f64::INFINITY, f64::min);
+            assert!(nearest < 1e-6, "q5 = {q5}: nearest {nearest}");
         }
-        // The seed's own split is among them.
-        assert!(all.iter().any(|s| (s - q).amax() < 1e-9));
     }
 }
 
