@@ -9,5 +9,7 @@ pub use kin_ik as ik;
 pub use kin_robots as robots;
 /// URDF import and export: the [`kin_urdf`] crate.
 pub use kin_urdf as urdf;
+/// Closed-form IK, every solution: the [`kin_analytic`] crate.
+pub use kin_analytic as analytic;
 
 pub use kin_core::nalgebra;

@@ -60,7 +60,16 @@ fn opw_chain(opw: &OPWKinematics) -> Chain<f64, 6> {
         let o = c - prev;
         xml += &format!(
             "<link name=\"l{}\"/><joint name=\"j{}\" type=\"continuous\"><parent link=\"l{}\"/><child link=\"l{}\"/><origin xyz=\"{:e} {:e} {:e}\" rpy=\"0 0 0\"/><axis xyz=\"{:e} {:e} {:e}\"/></joint>",
-            i + 1, i + 1, i, i + 1, o.x, o.y, o.z, w.x, w.y, w.z
+            i + 1,
+            i + 1,
+            i,
+            i + 1,
+            o.x,
+            o.y,
+            o.z,
+            w.x,
+            w.y,
+            w.z
         );
         prev = c;
     }
@@ -119,10 +128,8 @@ fn bench(c: &mut Criterion) {
     // Position: the excavator, bucket given.
     let excavator = kin_robots::excavator::<f64>();
     let solver = Analytic::new(&excavator).expect("a family");
-    let set: Vec<(Point3<f64>, SVector<f64, 4>)> = poses(&excavator)
-        .into_iter()
-        .map(|(p, q)| (Point3::from(p.translation.vector), q))
-        .collect();
+    let set: Vec<(Point3<f64>, SVector<f64, 4>)> =
+        poses(&excavator).into_iter().map(|(p, q)| (Point3::from(p.translation.vector), q)).collect();
     let mut k = 0;
     c.bench_function("analytic/solve_position_all/excavator", |b| {
         b.iter(|| {
