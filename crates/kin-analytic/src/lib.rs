@@ -107,6 +107,16 @@ fn accept<T: RealField + Copy>() -> T {
     exact::<T>().max(cv(1e-10))
 }
 
+/// An exact family's solution is checked against this, and polished if it misses.
+fn checked<T: RealField + Copy>() -> T {
+    T::default_epsilon() * cv(4096.0)
+}
+
+/// The most a check's polish may move an exact family's solution (radians or metres).
+fn nudge<T: RealField + Copy>() -> T {
+    T::default_epsilon().sqrt() * cv(100.0)
+}
+
 /// Newton's method stops below this.
 fn tight<T: RealField + Copy>() -> T {
     T::default_epsilon() * cv(64.0)
@@ -361,8 +371,18 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
             for (k, &i) in plan.free.iter().enumerate() {
                 q[i] = m[k];
             }
-            if polish && !self.polish(&plan.free, &mut q, r, Some(p), None) {
-                continue;
+            if polish {
+                if !self.polish(&plan.free, &mut q, r, Some(p), None) {
+                    continue;
+                }
+            } else if !self.meets(&q, Some(r), p) {
+                // An exact family's root near a double root (a workspace boundary, q5 near 0) keeps
+                // only about sqrt(eps) of the angle: polish it, keeping it as it is if Newton's
+                // method cannot improve it or wanders off along a singularity's continuum.
+                let mut polished = q;
+                if self.polish(&plan.free, &mut polished, r, Some(p), None) && (polished - q).amax() <= nudge() {
+                    q = polished;
+                }
             }
             if self.wrap(&mut q, seed) {
                 out.push_unique(q, same());
@@ -434,8 +454,17 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
             for (k, &i) in plan.free.iter().enumerate() {
                 q[i] = m[k];
             }
-            if polish && !self.polish(&[], &mut q, &Matrix3::identity(), Some(p), Some(&plan.free)) {
-                continue;
+            if polish {
+                if !self.polish(&[], &mut q, &Matrix3::identity(), Some(p), Some(&plan.free)) {
+                    continue;
+                }
+            } else if !self.meets(&q, None, p) {
+                let mut polished = q;
+                if self.polish(&[], &mut polished, &Matrix3::identity(), Some(p), Some(&plan.free))
+                    && (polished - q).amax() <= nudge()
+                {
+                    q = polished;
+                }
             }
             if self.wrap(&mut q, seed) {
                 out.push_unique(q, same());
@@ -511,6 +540,22 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
             }
         }
         met(&e, aligned, accept())
+    }
+
+    /// Whether `q` meets the target (`r` for the orientation, if any, and `p`) to [`checked`].
+    fn meets(&self, q: &SVector<T, N>, r: Option<&Matrix3<T>>, p: &Vector3<T>) -> bool {
+        let pose = self.chain.fk_matrix(q);
+        if (p - pose.translation.vector).norm() > checked() {
+            return false;
+        }
+        match r {
+            None => true,
+            Some(r) => {
+                let m = r * pose.rotation.matrix().transpose();
+                let v = Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]);
+                m.trace() > T::one() && v.norm() * cv(0.5) <= checked()
+            }
+        }
     }
 
     /// Moves every revolute joint by whole turns to its equivalent nearest `seed` within the limits;

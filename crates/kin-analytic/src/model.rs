@@ -438,9 +438,13 @@ pub(crate) fn solve6<T: RealField + Copy>(
                 let [h4, h5, h6] = h;
                 let t6 = r36 * h6;
                 for &q5 in or_seed(sp4(h4, h5, h6, h4.dot(&t6), sl), seed[4]).as_slice() {
-                    let sc5 = q5.sin_cos();
-                    let q4 = sp1(h4, &rotate(h5, sc5, h6), &t6).unwrap_or(seed[3]);
-                    let r45 = rotation(h4, q4.sin_cos()) * rotation(h5, sc5);
+                    let q4 = sp1(h4, &rotate(h5, q5.sin_cos(), h6), &t6).unwrap_or(seed[3]);
+                    let r4 = rotation(h4, q4.sin_cos());
+                    // Subproblem 4's acos resolves q5 only to sqrt(eps) near a double root (q5 near
+                    // 0); with q4 known, subproblem 1 (an atan2 of a cross and a dot product) gets it
+                    // to rounding on the same branch.
+                    let q5 = sp1(h5, h6, &(r4.transpose() * t6)).unwrap_or(q5);
+                    let r45 = r4 * rotation(h5, q5.sin_cos());
                     let q6 = sp1(h6, e6, &(r45.transpose() * r36 * e6)).unwrap_or(seed[5]);
                     out.push([q[0], q[1], q[2], q4, q5, q6]);
                 }
@@ -457,9 +461,12 @@ pub(crate) fn solve6<T: RealField + Copy>(
                 let r1 = rotation(&h1, q1.sin_cos());
                 let g = r1.transpose() * rt;
                 for &q5 in or_seed(sp4(&h, &h5, &h6, h.dot(&(g * h6)), sl), seed[4]).as_slice() {
-                    let r5 = rotation(&h5, q5.sin_cos());
-                    let q6 = sp1(&h6, &(g.transpose() * h), &(r5.transpose() * h)).unwrap_or(seed[5]);
+                    let gh = g.transpose() * h;
+                    let q6 = sp1(&h6, &gh, &rotate(&h5, (-q5).sin_cos(), &h)).unwrap_or(seed[5]);
                     let r6 = rotation(&h6, q6.sin_cos());
+                    // As for the wrist: q5 again from subproblem 1, to rounding near q5 = 0.
+                    let q5 = sp1(&h5, &(r6 * gh), &h).unwrap_or(q5);
+                    let r5 = rotation(&h5, q5.sin_cos());
                     let r234 = g * r6.transpose() * r5.transpose();
                     let theta = sp1(&h, e, &(r234 * e)).unwrap_or_else(T::zero);
                     let p1 = o1 + r1.transpose() * (pw - o1);

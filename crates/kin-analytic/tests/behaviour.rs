@@ -91,11 +91,10 @@ fn unreachable_poses_have_no_solutions() {
 
 #[test]
 fn wrist_singularity_returns_the_seeds_split() {
-    // q5 = 0: axes 4 and 6 line up and only q4 + q6 is determined; and poses near it. Within about
-    // 1e-8 of the singularity, subproblem 4's acos near 1 resolves q5 only to sqrt(eps) ~ 1.5e-8
-    // (documented): there the pose is met to 1e-7; elsewhere to 1e-10.
-    for q5 in [0.0, 1e-12, 1e-9, 1e-6, -1e-4] {
-        let tol = if q5 == 0.0 || f64::abs(q5) > 1e-8 { 1e-10 } else { 1e-7 };
+    // q5 = 0: axes 4 and 6 line up and only q4 + q6 is determined; and poses near it, where
+    // subproblem 4's acos alone would resolve q5 only to sqrt(eps).
+    for q5 in [0.0, 1e-12, -1e-10, 1e-9, 1e-6, -1e-4] {
+        let tol = 1e-10;
         for (chain, q) in [
             (kin_robots::puma560::<f64>(), SVector::<f64, 6>::new(0.3, 0.6, -0.9, 0.4, q5, -0.2)),
             (kin_robots::ur5::<f64>(), SVector::<f64, 6>::new(0.3, -1.1, 1.2, 0.4, q5, -0.2)),

@@ -37,16 +37,22 @@ fn check_pose<const N: usize>(
     let pose = chain.fk(q);
     let all = solver.solve_all(&pose, q);
     prop_assert!(all.len() <= bound, "{} solutions, bound {bound}", all.len());
+    // At a singular configuration (the Jacobian's smallest singular value below 1e-6, e.g. the
+    // Panda's shoulder at q2 = 0 with its elbow stretched), a double root keeps only about sqrt(eps)
+    // of an angle and Newton's method cannot restore it: there the pose is met to 1e-8 and q found to
+    // 1e-6 (documented), elsewhere to 1e-10 and 1e-9.
+    let singular = sigma_min(chain, solver, q) < 1e-6;
+    let (tol, qtol) = if singular { (1e-8, 1e-6) } else { (1e-10, 1e-9) };
     for s in all.iter() {
         let (dp, dr) = pose_error(chain, s, &pose);
-        prop_assert!(dp < 1e-10 && dr < 1e-10, "solution {s:?} misses by {dp} m, {dr} rad");
+        prop_assert!(dp < tol && dr < tol, "solution {s:?} misses by {dp} m, {dr} rad");
         prop_assert!(chain.within_limits(s), "{s:?} outside the limits");
     }
     if conditioned > 0.0 && sigma_min(chain, solver, q) <= conditioned {
         return Ok(all.len());
     }
     let nearest = all.iter().map(|s| (s - q).amax()).fold(f64::INFINITY, f64::min);
-    prop_assert!(nearest < 1e-9, "q = {q:?} not among {} solutions (nearest {nearest})", all.len());
+    prop_assert!(nearest < qtol, "q = {q:?} not among {} solutions (nearest {nearest})", all.len());
     Ok(all.len())
 }
 
