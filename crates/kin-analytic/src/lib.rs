@@ -107,9 +107,10 @@ fn accept<T: RealField + Copy>() -> T {
     exact::<T>().max(cv(1e-10))
 }
 
-/// An exact family's solution is checked against this, and polished if it misses.
+/// An exact family's solution is checked against this, and polished if it misses (a tenth of
+/// [`accept`]).
 fn checked<T: RealField + Copy>() -> T {
-    T::default_epsilon() * cv(4096.0)
+    accept::<T>() * cv(0.1)
 }
 
 /// The most a check's polish may move an exact family's solution (radians or metres).
@@ -364,7 +365,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
         };
         let mseed = plan.free.map(|i| seed[i]);
         let mut buf = Buf::new([T::zero(); 6]);
-        solve6(&prepared, r, p, &mseed, &mut buf);
+        let tight = solve6(&prepared, r, p, &mseed, &mut buf);
         let polish = prepared.deviation > exact();
         for m in buf.as_slice() {
             let mut q = *seed;
@@ -375,7 +376,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                 if !self.polish(&plan.free, &mut q, r, Some(p), None) {
                     continue;
                 }
-            } else if !self.meets(&q, Some(r), p) {
+            } else if tight && !self.meets(&q, Some(r), p) {
                 // An exact family's root near a double root (a workspace boundary, q5 near 0) keeps
                 // only about sqrt(eps) of the angle: polish it, keeping it as it is if Newton's
                 // method cannot improve it or wanders off along a singularity's continuum.
@@ -447,7 +448,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
             }
         };
         let mut buf = Buf::new([T::zero(); 3]);
-        solve_position(&prepared, &x, p, plan.free.map(|i| seed[i]), &mut buf);
+        let tight = solve_position(&prepared, &x, p, plan.free.map(|i| seed[i]), &mut buf);
         let polish = dev > exact();
         for m in buf.as_slice() {
             let mut q = *seed;
@@ -458,7 +459,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                 if !self.polish(&[], &mut q, &Matrix3::identity(), Some(p), Some(&plan.free)) {
                     continue;
                 }
-            } else if !self.meets(&q, None, p) {
+            } else if tight && !self.meets(&q, None, p) {
                 let mut polished = q;
                 if self.polish(&[], &mut polished, &Matrix3::identity(), Some(p), Some(&plan.free))
                     && (polished - q).amax() <= nudge()

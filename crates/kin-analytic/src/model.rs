@@ -9,7 +9,7 @@
 use kin_core::{Chain, JointKind};
 use nalgebra::{Matrix3, Point3, RealField, SVector, Vector3};
 
-use crate::subproblems::{Roots, or_seed, quadratic, rotate, rotation, rounding_slack, sp1, sp3, sp4};
+use crate::subproblems::{Roots, note, or_seed, quadratic, rotate, rotation, rounding_slack, sp1, sp3, sp4};
 
 /// A joint axis at the reference configuration: a point on it, its unit direction, its kind.
 #[derive(Debug, Clone, Copy)]
@@ -221,28 +221,30 @@ fn unapply<T: RealField + Copy>(a: &Axis<T>, t: T, x: &Vector3<T>) -> Vector3<T>
 }
 
 /// Every `(q1, q2, q3)` with `M_1 M_2 M_3 x = p` on the snapped problem; `seed` fills continua.
+/// Returns whether a root was near a double root (a cosine within 1e-6 of ±1).
 pub(crate) fn solve_position<T: RealField + Copy>(
     pr: &Position3<T>,
     x: &Vector3<T>,
     p: &Vector3<T>,
     seed: [T; 3],
     out: &mut Buf<[T; 3], 4>,
-) {
+) -> bool {
     let [a1, a2, a3] = &pr.ax;
     let sl = pr.slack;
+    let mut tight = false;
     match pr.case {
         PositionCase::FirstMeetsSecond => {
             let s = a1.o;
             let rho = (p - s).norm();
             let q3s = if a3.prismatic {
                 let xs = x - s;
-                quadratic(a3.h.dot(&xs), xs.norm_squared() - rho * rho, sl)
+                note(quadratic(a3.h.dot(&xs), xs.norm_squared() - rho * rho, sl), &mut tight)
             } else {
-                or_seed(sp3(&a3.h, &(x - a3.o), &(s - a3.o), rho, sl), seed[2])
+                or_seed(sp3(&a3.h, &(x - a3.o), &(s - a3.o), rho, sl), seed[2], &mut tight)
             };
             for &q3 in q3s.as_slice() {
                 let y = apply(a3, q3, x) - s;
-                let q2s = or_seed(sp4(&a1.h, &a2.h, &y, a1.h.dot(&(p - s)), sl), seed[1]);
+                let q2s = or_seed(sp4(&a1.h, &a2.h, &y, a1.h.dot(&(p - s)), sl), seed[1], &mut tight);
                 for &q2 in q2s.as_slice() {
                     let z = rotate(&a2.h, q2.sin_cos(), &y);
                     let q1 = sp1(&a1.h, &z, &(p - s)).unwrap_or(seed[0]);
@@ -255,14 +257,14 @@ pub(crate) fn solve_position<T: RealField + Copy>(
             let rho = (x - s).norm();
             let q1s = if a1.prismatic {
                 let ps = p - s;
-                quadratic(-a1.h.dot(&ps), ps.norm_squared() - rho * rho, sl)
+                note(quadratic(-a1.h.dot(&ps), ps.norm_squared() - rho * rho, sl), &mut tight)
             } else {
-                or_seed(sp3(&a1.h, &(s - a1.o), &(p - a1.o), rho, sl), seed[0])
+                or_seed(sp3(&a1.h, &(s - a1.o), &(p - a1.o), rho, sl), seed[0], &mut tight)
             };
             let xs = x - s;
             for &q1 in q1s.as_slice() {
                 let p1 = unapply(a1, q1, p) - s;
-                let q3s = or_seed(sp4(&a2.h, &a3.h, &xs, a2.h.dot(&p1), sl), seed[2]);
+                let q3s = or_seed(sp4(&a2.h, &a3.h, &xs, a2.h.dot(&p1), sl), seed[2], &mut tight);
                 for &q3 in q3s.as_slice() {
                     let z = rotate(&a3.h, q3.sin_cos(), &xs);
                     let q2 = sp1(&a2.h, &z, &p1).unwrap_or(seed[1]);
@@ -272,11 +274,11 @@ pub(crate) fn solve_position<T: RealField + Copy>(
         }
         PositionCase::SecondParallelThird => {
             let h = a2.h;
-            let q1s = or_seed(sp4(&(p - a1.o), &a1.h, &h, h.dot(&(x - a1.o)), sl), seed[0]);
+            let q1s = or_seed(sp4(&(p - a1.o), &a1.h, &h, h.dot(&(x - a1.o)), sl), seed[0], &mut tight);
             for &q1 in q1s.as_slice() {
                 let p1 = unapply(a1, q1, p);
                 let rho = (p1 - a2.o).norm();
-                let q3s = or_seed(sp3(&a3.h, &(x - a3.o), &(a2.o - a3.o), rho, sl), seed[2]);
+                let q3s = or_seed(sp3(&a3.h, &(x - a3.o), &(a2.o - a3.o), rho, sl), seed[2], &mut tight);
                 for &q3 in q3s.as_slice() {
                     let y = apply(a3, q3, x);
                     let q2 = sp1(&h, &(y - a2.o), &(p1 - a2.o)).unwrap_or(seed[1]);
@@ -290,12 +292,12 @@ pub(crate) fn solve_position<T: RealField + Copy>(
                 // h . (x + t h3) = h . p.
                 Roots::one(h.dot(&(p - x)) / h.dot(&a3.h))
             } else {
-                or_seed(sp4(&h, &a3.h, &(x - a3.o), h.dot(&(p - a3.o)), sl), seed[2])
+                or_seed(sp4(&h, &a3.h, &(x - a3.o), h.dot(&(p - a3.o)), sl), seed[2], &mut tight)
             };
             let rho = (p - a1.o).norm();
             for &q3 in q3s.as_slice() {
                 let y = apply(a3, q3, x);
-                let q2s = or_seed(sp3(&a2.h, &(y - a2.o), &(a1.o - a2.o), rho, sl), seed[1]);
+                let q2s = or_seed(sp3(&a2.h, &(y - a2.o), &(a1.o - a2.o), rho, sl), seed[1], &mut tight);
                 for &q2 in q2s.as_slice() {
                     let z = apply(a2, q2, &y) - a1.o;
                     let q1 = sp1(&h, &z, &(p - a1.o)).unwrap_or(seed[0]);
@@ -304,6 +306,7 @@ pub(crate) fn solve_position<T: RealField + Copy>(
             }
         }
     }
+    tight
 }
 
 /// How a 6-joint pose problem decomposes.
@@ -400,14 +403,15 @@ pub(crate) fn detect6<T: RealField + Copy>(m: &Model<T, 6>, tol: T) -> Option<Pr
 }
 
 /// Every 6-joint solution of the target `(r, p)` (model order, model joint values); `seed` (model
-/// order) fills continua.
+/// order) fills continua. Returns whether a root was near a double root.
 pub(crate) fn solve6<T: RealField + Copy>(
     pr: &Prepared6<T>,
     r: &Matrix3<T>,
     p: &Vector3<T>,
     seed: &[T; 6],
     out: &mut Buf<[T; 6], 8>,
-) {
+) -> bool {
+    let mut tight = false;
     let (r, p, seed) = match &pr.reversed {
         None => (*r, *p, *seed),
         Some((r0, p0)) => {
@@ -426,7 +430,7 @@ pub(crate) fn solve6<T: RealField + Copy>(
             let pw = rt * (w - pr.tool_p) + p;
             let mut pos = Buf::new([T::zero(); 3]);
             let position = Position3 { slack: sl, ..*position };
-            solve_position(&position, w, &pw, [seed[0], seed[1], seed[2]], &mut pos);
+            tight |= solve_position(&position, w, &pw, [seed[0], seed[1], seed[2]], &mut pos);
             for q in pos.as_slice() {
                 let mut r123 = Matrix3::<T>::identity();
                 for (a, &t) in position.ax.iter().zip(q) {
@@ -437,7 +441,7 @@ pub(crate) fn solve6<T: RealField + Copy>(
                 let r36 = r123.transpose() * rt;
                 let [h4, h5, h6] = h;
                 let t6 = r36 * h6;
-                for &q5 in or_seed(sp4(h4, h5, h6, h4.dot(&t6), sl), seed[4]).as_slice() {
+                for &q5 in or_seed(sp4(h4, h5, h6, h4.dot(&t6), sl), seed[4], &mut tight).as_slice() {
                     let q4 = sp1(h4, &rotate(h5, q5.sin_cos(), h6), &t6).unwrap_or(seed[3]);
                     let r4 = rotation(h4, q4.sin_cos());
                     // Subproblem 4's acos resolves q5 only to sqrt(eps) near a double root (q5 near
@@ -457,10 +461,10 @@ pub(crate) fn solve6<T: RealField + Copy>(
             let s3 = sign(h.dot(&h3));
             let s4 = sign(h.dot(&ax[3].h));
             let pw = rt * (p56 - pr.tool_p) + p;
-            for &q1 in or_seed(sp4(&(pw - o1), &h1, &h, h.dot(&(p56 - o1)), sl), seed[0]).as_slice() {
+            for &q1 in or_seed(sp4(&(pw - o1), &h1, &h, h.dot(&(p56 - o1)), sl), seed[0], &mut tight).as_slice() {
                 let r1 = rotation(&h1, q1.sin_cos());
                 let g = r1.transpose() * rt;
-                for &q5 in or_seed(sp4(&h, &h5, &h6, h.dot(&(g * h6)), sl), seed[4]).as_slice() {
+                for &q5 in or_seed(sp4(&h, &h5, &h6, h.dot(&(g * h6)), sl), seed[4], &mut tight).as_slice() {
                     let gh = g.transpose() * h;
                     let q6 = sp1(&h6, &gh, &rotate(&h5, (-q5).sin_cos(), &h)).unwrap_or(seed[5]);
                     let r6 = rotation(&h6, q6.sin_cos());
@@ -471,7 +475,7 @@ pub(crate) fn solve6<T: RealField + Copy>(
                     let theta = sp1(&h, e, &(r234 * e)).unwrap_or_else(T::zero);
                     let p1 = o1 + r1.transpose() * (pw - o1);
                     let z = p1 - o2 - r234 * (p56 - o4);
-                    for &q3 in or_seed(sp3(&h3, &(o4 - o3), &(o2 - o3), z.norm(), sl), seed[2]).as_slice() {
+                    for &q3 in or_seed(sp3(&h3, &(o4 - o3), &(o2 - o3), z.norm(), sl), seed[2], &mut tight).as_slice() {
                         let y = (o3 - o2) + rotate(&h3, q3.sin_cos(), &(o4 - o3));
                         let q2 = sp1(&h, &y, &z).unwrap_or(seed[1]);
                         let q4 = s4 * (theta - q2 - s3 * q3);
@@ -486,4 +490,5 @@ pub(crate) fn solve6<T: RealField + Copy>(
             *q = [-q[5], -q[4], -q[3], -q[2], -q[1], -q[0]];
         }
     }
+    tight
 }

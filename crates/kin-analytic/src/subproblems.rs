@@ -11,14 +11,21 @@ use nalgebra::{Matrix3, RealField, Vector3};
 pub(crate) struct Roots<T> {
     pub n: usize,
     pub v: [T; 2],
+    /// Near a double root (a cosine within 1e-6 of ±1, a discriminant nearly 0), where the roots keep
+    /// only about `sqrt(eps / distance)` of their digits.
+    pub tight: bool,
 }
 
 impl<T: RealField + Copy> Roots<T> {
     pub fn none() -> Self {
-        Roots { n: 0, v: [T::zero(); 2] }
+        Roots { n: 0, v: [T::zero(); 2], tight: false }
     }
     pub fn one(a: T) -> Self {
-        Roots { n: 1, v: [a, a] }
+        Roots { n: 1, v: [a, a], tight: false }
+    }
+    /// The same roots, marked near a double root.
+    pub fn tight(self) -> Self {
+        Roots { tight: true, ..self }
     }
     pub fn as_slice(&self) -> &[T] {
         &self.v[..self.n]
@@ -32,6 +39,10 @@ pub(crate) enum Angles<T> {
     Isolated(Roots<T>),
     /// Every angle solves it (a singular configuration).
     Any,
+}
+
+fn cv<T: RealField + Copy>(x: f64) -> T {
+    nalgebra::convert(x)
 }
 
 fn c<T: RealField + Copy>(x: f64) -> T {
@@ -116,14 +127,14 @@ pub(crate) fn sp4<T: RealField + Copy>(h: &Vector3<T>, k: &Vector3<T>, u: &Vecto
             x
         }
     } else if x >= one {
-        return Angles::Isolated(Roots::one(phi));
+        return Angles::Isolated(Roots::one(phi).tight());
     } else if x <= -one {
-        return Angles::Isolated(Roots::one(phi + T::pi()));
+        return Angles::Isolated(Roots::one(phi + T::pi()).tight());
     } else {
         x
     };
     let w = x.acos();
-    Angles::Isolated(Roots { n: 2, v: [phi + w, phi - w] })
+    Angles::Isolated(Roots { n: 2, v: [phi + w, phi - w], tight: one - x.abs() < near::<T>() })
 }
 
 /// Subproblem 3: every `theta` with `|R(k, theta) u - w| = delta`.
@@ -140,11 +151,25 @@ pub(crate) fn sp3<T: RealField + Copy>(
 }
 
 /// The angles of `a`, or `fallback` for a continuum: the representative a singular case returns.
-pub(crate) fn or_seed<T: RealField + Copy>(a: Angles<T>, fallback: T) -> Roots<T> {
-    match a {
+/// Notes in `tight` whether they are near a double root.
+pub(crate) fn or_seed<T: RealField + Copy>(a: Angles<T>, fallback: T, tight: &mut bool) -> Roots<T> {
+    let r = match a {
         Angles::Isolated(r) => r,
         Angles::Any => Roots::one(fallback),
-    }
+    };
+    *tight |= r.tight;
+    r
+}
+
+/// `r`, noting in `tight` whether it is near a double root.
+pub(crate) fn note<T: RealField + Copy>(r: Roots<T>, tight: &mut bool) -> Roots<T> {
+    *tight |= r.tight;
+    r
+}
+
+/// "Near a double root": a cosine within this of ±1 (relative, for a discriminant).
+fn near<T: RealField + Copy>() -> T {
+    cv(1e-6)
 }
 
 /// Real roots of `t^2 + 2 b t + c = 0` (a prismatic joint's distance equation).
@@ -157,7 +182,7 @@ pub(crate) fn quadratic<T: RealField + Copy>(b: T, cc: T, slack: T) -> Roots<T> 
     // On a snapped chain, a root pair just past the boundary is seeded on both sides (see `sp4`).
     let disc = if disc < T::zero() && slack > rounding_slack() { -disc } else { disc };
     if disc <= T::zero() {
-        return Roots::one(-b);
+        return Roots::one(-b).tight();
     }
     let s = disc.sqrt();
     // The larger-magnitude root first, the other from the product of the roots (no cancellation).
@@ -165,7 +190,7 @@ pub(crate) fn quadratic<T: RealField + Copy>(b: T, cc: T, slack: T) -> Roots<T> 
     if big == T::zero() {
         return Roots::one(T::zero());
     }
-    Roots { n: 2, v: [big, cc / big] }
+    Roots { n: 2, v: [big, cc / big], tight: disc < near::<T>() * scale }
 }
 
 #[cfg(test)]
