@@ -311,9 +311,10 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
     /// Locked joints (see [`Analytic::locked_joints`]) keep the seed's values, clamped into their
     /// limits. At a singular pose (a continuum of solutions: the wrist's middle joint straight, the
     /// wrist centre on the first axis) the seed's value fills the free joint. Every solution meets the
-    /// pose to rounding on an exact family member, and to 1e-10 m and rad (f64) after Newton
-    /// polishing on a nearly special chain (a branch that does not polish is dropped). No heap
-    /// allocation.
+    /// pose to rounding on an exact family member (checked by forward kinematics and polished when a
+    /// subproblem met a near-double root; at a singular configuration with a double root, only to
+    /// about 1e-8), and to 1e-10 m and rad (f64) after Newton polishing on a nearly special chain (a
+    /// branch that does not polish is dropped). No heap allocation.
     ///
     /// An unreachable pose, a pose or seed with a non-finite entry, or a chain without a pose family
     /// (fewer than six joints) gives no solutions.
