@@ -1,6 +1,8 @@
 #![doc = include_str!("../README.md")]
 #![forbid(unsafe_code)]
 
+/// Closed-form IK, every solution: the [`kin_analytic`] crate.
+pub use kin_analytic as analytic;
 /// Chains, forward kinematics and Jacobians: the [`kin_core`] crate.
 pub use kin_core as core;
 /// Inverse kinematics solvers: the [`kin_ik`] crate.
@@ -9,7 +11,5 @@ pub use kin_ik as ik;
 pub use kin_robots as robots;
 /// URDF import and export: the [`kin_urdf`] crate.
 pub use kin_urdf as urdf;
-/// Closed-form IK, every solution: the [`kin_analytic`] crate.
-pub use kin_analytic as analytic;
 
 pub use kin_core::nalgebra;
