@@ -1,6 +1,8 @@
 #![doc = include_str!("../README.md")]
 #![forbid(unsafe_code)]
 
+/// Closed-form IK, every solution: the [`kin_analytic`] crate.
+pub use kin_analytic as analytic;
 /// Chains, forward kinematics and Jacobians: the [`kin_core`] crate.
 pub use kin_core as core;
 /// Inverse kinematics solvers: the [`kin_ik`] crate.
