@@ -1,0 +1,543 @@
+//! The fit: residuals, their Jacobian by dual numbers, identifiability and Levenberg–Marquardt.
+
+use kin_core::Chain;
+use nalgebra::{DMatrix, DVector, RealField, Vector3};
+use num_dual::Dual64;
+
+use crate::measurement::{Measurement, check};
+use crate::model::{Parameter, nominal_values, tool_pose};
+use crate::{CalibError, Calibration, FixReason, Fixed};
+
+/// The loss applied to each measurement's residual (its position error, with the weighted orientation
+/// error for poses).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Loss {
+    /// Least squares: the sum of squared residuals.
+    Squared,
+    /// Huber's loss: squared up to `delta` (metres), linear beyond, so that a gross error (a wrong
+    /// target, a bumped tracker) pulls the fit with a bounded force. Solved by iteratively reweighted
+    /// least squares inside Levenberg–Marquardt.
+    Huber {
+        /// The residual (metres) where the loss turns from squared to linear; a few times the
+        /// measurement noise, e.g. `3 * 0.087e-3` for 0.05 mm per axis.
+        delta: f64,
+    },
+}
+
+/// How [`calibrate`] fits.
+///
+/// ```
+/// use kin_calib::{Loss, Options, Parameter};
+///
+/// let o = Options { fixed: vec![Parameter::Theta(0)], loss: Loss::Huber { delta: 3e-4 }, ..Options::default() };
+/// assert_eq!(o.parallel_tolerance, 0.05);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Options {
+    /// Parameters to keep at their nominal values (the mask); the rest are fitted unless the data
+    /// cannot identify them.
+    pub fixed: Vec<Parameter>,
+    /// Rows `i >= 2` whose axis is within this angle (radians) of parallel to the previous axis
+    /// (`|sin alpha_{i-1}| < sin(parallel_tolerance)`) get Hayati's twist `beta` as a parameter.
+    /// 0 turns Hayati's parameters off. Default 0.05 rad (about 3°).
+    pub parallel_tolerance: f64,
+    /// The loss. Default [`Loss::Squared`].
+    pub loss: Loss,
+    /// For pose measurements: metres of residual per radian of orientation error. Default 0.1.
+    pub orientation_weight: f64,
+    /// A parameter whose scaled Jacobian column keeps less than this fraction of its length after
+    /// the columns chosen before it are projected out is unidentifiable and fixed at nominal.
+    /// Default 1e-6.
+    pub rank_tolerance: f64,
+    /// The most Levenberg–Marquardt iterations (Jacobian evaluations). Default 100.
+    pub max_iterations: usize,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Options {
+            fixed: Vec::new(),
+            parallel_tolerance: 0.05,
+            loss: Loss::Squared,
+            orientation_weight: 0.1,
+            rank_tolerance: 1e-6,
+            max_iterations: 100,
+        }
+    }
+}
+
+impl Options {
+    fn check(&self) -> Result<(), CalibError> {
+        let bad = |option, value, reason| Err(CalibError::BadOption { option, value, reason });
+        if !(self.parallel_tolerance.is_finite() && self.parallel_tolerance >= 0.0) {
+            return bad("parallel_tolerance", self.parallel_tolerance, "must be finite and at least 0");
+        }
+        if !(self.orientation_weight.is_finite() && self.orientation_weight > 0.0) {
+            return bad("orientation_weight", self.orientation_weight, "must be finite and positive");
+        }
+        if !(self.rank_tolerance.is_finite() && self.rank_tolerance > 0.0 && self.rank_tolerance < 1.0) {
+            return bad("rank_tolerance", self.rank_tolerance, "must be in (0, 1)");
+        }
+        if let Loss::Huber { delta } = self.loss
+            && !(delta.is_finite() && delta > 0.0)
+        {
+            return bad("loss.delta", delta, "must be finite and positive");
+        }
+        if self.max_iterations == 0 {
+            return bad("max_iterations", 0.0, "must be at least 1");
+        }
+        Ok(())
+    }
+}
+
+/// The residuals of measurements against the model with parameter values `p`.
+pub(crate) struct Problem<'a, const N: usize> {
+    pub nominal: &'a Chain<f64, N>,
+    pub measurements: &'a [Measurement<N>],
+    /// 3 for positions, 6 for poses.
+    pub block: usize,
+    pub orientation_weight: f64,
+}
+
+impl<const N: usize> Problem<'_, N> {
+    pub fn rows(&self) -> usize {
+        self.block * self.measurements.len()
+    }
+
+    /// Measurement `m`'s residual block (the first `block` entries are used).
+    #[inline]
+    fn residual<T: RealField + Copy>(&self, p: &[T], m: &Measurement<N>) -> [T; 6] {
+        let (r, t) = tool_pose(self.nominal, p, &m.q);
+        let target: Vector3<T> = m.position.coords.map(nalgebra::convert);
+        let e = t - target;
+        let mut out = [e.x, e.y, e.z, T::zero(), T::zero(), T::zero()];
+        if let Some(q) = m.orientation {
+            // E = R_measured^T R_model; its skew part is sin(angle) * axis, smooth at E = I.
+            let rm = q.to_rotation_matrix().into_inner().map(nalgebra::convert::<f64, T>);
+            let big_e = rm.transpose() * r;
+            let w = nalgebra::convert::<f64, T>(0.5 * self.orientation_weight);
+            out[3] = (big_e[(2, 1)] - big_e[(1, 2)]) * w;
+            out[4] = (big_e[(0, 2)] - big_e[(2, 0)]) * w;
+            out[5] = (big_e[(1, 0)] - big_e[(0, 1)]) * w;
+        }
+        out
+    }
+
+    pub fn residuals(&self, p: &[f64], out: &mut DVector<f64>) {
+        for (k, m) in self.measurements.iter().enumerate() {
+            let r = self.residual(p, m);
+            for (i, &x) in r.iter().take(self.block).enumerate() {
+                out[self.block * k + i] = x;
+            }
+        }
+    }
+
+    /// The residuals' Jacobian with respect to the parameters at positions `columns`: one forward
+    /// pass of dual numbers per column, the parameter's derivative seeded to 1.
+    pub fn jacobian(&self, p: &[f64], columns: &[usize], out: &mut DMatrix<f64>) {
+        let mut dual: Vec<Dual64> = p.iter().map(|&x| Dual64::from_re(x)).collect();
+        for (c, &k) in columns.iter().enumerate() {
+            dual[k].eps = 1.0;
+            for (row, m) in self.measurements.iter().enumerate() {
+                let r = self.residual(&dual, m);
+                for (i, x) in r.iter().take(self.block).enumerate() {
+                    out[(self.block * row + i, c)] = x.eps;
+                }
+            }
+            dual[k].eps = 0.0;
+        }
+    }
+}
+
+/// Per-measurement weights of the loss at residuals `r` (1 for squared loss), and the loss's value.
+fn weights(r: &DVector<f64>, block: usize, loss: Loss, w: &mut [f64]) -> f64 {
+    let mut cost = 0.0;
+    for (k, wk) in w.iter_mut().enumerate() {
+        let e2: f64 = r.rows(block * k, block).norm_squared();
+        match loss {
+            Loss::Squared => {
+                *wk = 1.0;
+                cost += 0.5 * e2;
+            }
+            Loss::Huber { delta } => {
+                let e = e2.sqrt();
+                if e <= delta {
+                    *wk = 1.0;
+                    cost += 0.5 * e2;
+                } else {
+                    *wk = delta / e;
+                    cost += delta * (e - 0.5 * delta);
+                }
+            }
+        }
+    }
+    cost
+}
+
+/// The outcome of [`identify`].
+struct Identified {
+    free: Vec<usize>,
+    fixed: Vec<(usize, FixReason)>,
+}
+
+/// Finds the columns of `j` (parameters `candidates`) that the data identify: a greedy rank-revealing
+/// decomposition of the column-scaled Jacobian (Gram–Schmidt with column pivoting, Businger and Golub
+/// 1965): take the column with the most length left, project it out of the others, and stop when what
+/// is left is below `tolerance` of a unit column. Every column not taken is fixed, with the taken
+/// parameters it is (nearly) a combination of.
+fn identify(j: &DMatrix<f64>, candidates: &[usize], dof: usize, tolerance: f64) -> Identified {
+    let norms: Vec<f64> = j.column_iter().map(|c| c.norm()).collect();
+    let largest = norms.iter().copied().fold(0.0, f64::max);
+    let mut fixed = Vec::new();
+    let mut work: Vec<(usize, DVector<f64>)> = Vec::new();
+    for (c, &k) in candidates.iter().enumerate() {
+        if norms[c] <= 1e-12 * largest || norms[c] == 0.0 {
+            fixed.push((k, FixReason::NoEffect));
+        } else {
+            work.push((c, j.column(c) / norms[c]));
+        }
+    }
+    let scaled: Vec<(usize, DVector<f64>)> = work.clone();
+    let mut taken: Vec<usize> = Vec::new(); // indices into `scaled`
+    let mut left: Vec<usize> = (0..work.len()).collect();
+    while !left.is_empty() {
+        let best = left.iter().map(|&i| work[i].1.norm()).fold(0.0, f64::max);
+        if best < tolerance {
+            break;
+        }
+        let pos = left.iter().position(|&i| work[i].1.norm() >= best * (1.0 - 1e-9)).unwrap_or(0);
+        let pick = left.remove(pos);
+        let q = &work[pick].1 / work[pick].1.norm();
+        for &i in &left {
+            for _ in 0..2 {
+                let dot = q.dot(&work[i].1);
+                work[i].1.axpy(-dot, &q, 1.0);
+            }
+        }
+        taken.push(pick);
+    }
+    // Why each column left over is fixed: its least-squares combination of the taken columns.
+    if !left.is_empty() && !taken.is_empty() {
+        let basis = DMatrix::from_columns(&taken.iter().map(|&i| scaled[i].1.clone()).collect::<Vec<_>>());
+        let svd = basis.svd(true, true);
+        for &i in &left {
+            let (c, k) = (scaled[i].0, candidates[scaled[i].0]);
+            let coefficients = svd.solve(&scaled[i].1, 1e-12).unwrap_or_else(|_| DVector::zeros(taken.len()));
+            let biggest = coefficients.amax();
+            let mut on: Vec<(Parameter, f64)> = taken
+                .iter()
+                .zip(coefficients.iter())
+                .filter(|(_, x)| x.abs() >= 0.05 * biggest && x.abs() > 1e-9)
+                .map(|(&t, &x)| {
+                    let other = scaled[t].0;
+                    // Back to the parameters' own units: column_c ≈ sum x * (norm_c / norm_t) column_t.
+                    (Parameter::from_index(candidates[other], dof), x * norms[c] / norms[other])
+                })
+                .collect();
+            on.sort_by(|a, b| b.1.abs().total_cmp(&a.1.abs()));
+            on.truncate(4);
+            fixed.push((k, FixReason::Dependent { on, independent: work[i].1.norm() }));
+        }
+    } else {
+        for &i in &left {
+            fixed.push((
+                candidates[scaled[i].0],
+                FixReason::Dependent { on: Vec::new(), independent: work[i].1.norm() },
+            ));
+        }
+    }
+    let mut free: Vec<usize> = taken.iter().map(|&i| candidates[scaled[i].0]).collect();
+    free.sort_unstable();
+    Identified { free, fixed }
+}
+
+/// What Levenberg–Marquardt returns.
+struct Fitted {
+    values: Vec<f64>,
+    iterations: usize,
+    /// The column scaling at the solution and the weighted Jacobian there.
+    jacobian: DMatrix<f64>,
+    residuals: DVector<f64>,
+}
+
+/// Levenberg–Marquardt in scaled variables (Moré 1978: columns scaled by their largest norm so far),
+/// with each damped step taken from one SVD of the scaled Jacobian per iteration and the damping
+/// updated by Nielsen's rule (Madsen, Nielsen and Tingleff, *Methods for non-linear least squares
+/// problems*, 2004). Huber's loss is applied by reweighting the residual blocks every iteration.
+fn levenberg_marquardt<const N: usize>(
+    problem: &Problem<'_, N>,
+    start: Vec<f64>,
+    free: &[usize],
+    loss: Loss,
+    max_iterations: usize,
+) -> Fitted {
+    let (m, n) = (problem.rows(), free.len());
+    let count = problem.measurements.len();
+    let mut x = start;
+    let mut r = DVector::zeros(m);
+    problem.residuals(&x, &mut r);
+    let mut w = vec![1.0; count];
+    let mut cost = weights(&r, problem.block, loss, &mut w);
+    let mut j = DMatrix::zeros(m, n);
+    let mut scale = vec![0.0f64; n];
+    let mut mu: Option<f64> = None;
+    let mut nu = 2.0;
+    let mut iterations = 0;
+    let mut trial = x.clone();
+    let mut r_trial = DVector::zeros(m);
+    let mut w_trial = w.clone();
+    'outer: while iterations < max_iterations && n > 0 {
+        iterations += 1;
+        problem.jacobian(&x, free, &mut j);
+        let mut jw = j.clone();
+        let mut rw = r.clone();
+        for k in 0..count {
+            let s = w[k].sqrt();
+            for i in 0..problem.block {
+                let row = problem.block * k + i;
+                rw[row] *= s;
+                jw.row_mut(row).scale_mut(s);
+            }
+        }
+        for (c, col) in jw.column_iter().enumerate() {
+            scale[c] = scale[c].max(col.norm());
+        }
+        let d: Vec<f64> = scale.iter().map(|&s| if s > 0.0 { s } else { 1.0 }).collect();
+        let mut js = jw.clone();
+        for (c, &dc) in d.iter().enumerate() {
+            js.column_mut(c).unscale_mut(dc);
+        }
+        let svd = js.clone().svd(true, true);
+        let (Some(u), Some(vt)) = (&svd.u, &svd.v_t) else { break };
+        let sigma = &svd.singular_values;
+        let utr = u.transpose() * &rw;
+        let smax = sigma.max();
+        if smax == 0.0 || rw.norm() == 0.0 {
+            break;
+        }
+        let mut mu_k = mu.unwrap_or(1e-3 * smax * smax);
+        loop {
+            let coef = DVector::from_fn(sigma.len(), |i, _| -sigma[i] * utr[i] / (sigma[i] * sigma[i] + mu_k));
+            let z = vt.transpose() * &coef;
+            let predicted_residual = &rw + &js * &z;
+            let predicted = 0.5 * (rw.norm_squared() - predicted_residual.norm_squared());
+            trial.copy_from_slice(&x);
+            for (c, &k) in free.iter().enumerate() {
+                trial[k] += z[c] / d[c];
+            }
+            problem.residuals(&trial, &mut r_trial);
+            let cost_trial = weights(&r_trial, problem.block, loss, &mut w_trial);
+            let actual = cost - cost_trial;
+            let step_effect = (&js * &z).norm();
+            if actual > 0.0 && cost_trial.is_finite() {
+                let rho = if predicted > 0.0 { actual / predicted } else { 1.0 };
+                mu_k *= f64::max(1.0 / 3.0, 1.0 - (2.0 * rho - 1.0).powi(3));
+                nu = 2.0;
+                std::mem::swap(&mut x, &mut trial);
+                std::mem::swap(&mut r, &mut r_trial);
+                std::mem::swap(&mut w, &mut w_trial);
+                let old = cost;
+                cost = cost_trial;
+                mu = Some(mu_k);
+                if actual <= 1e-14 * old || step_effect <= 1e-10 * rw.norm() {
+                    break 'outer;
+                }
+                break;
+            }
+            if step_effect <= 1e-12 * rw.norm() || !mu_k.is_finite() || mu_k > 1e30 * smax * smax {
+                break 'outer;
+            }
+            mu_k *= nu;
+            nu *= 2.0;
+        }
+    }
+    // The weighted Jacobian at the solution, for standard errors and the condition number.
+    problem.jacobian(&x, free, &mut j);
+    let mut rw = r.clone();
+    for k in 0..count {
+        let s = w[k].sqrt();
+        for i in 0..problem.block {
+            let row = problem.block * k + i;
+            rw[row] *= s;
+            j.row_mut(row).scale_mut(s);
+        }
+    }
+    Fitted { values: x, iterations, jacobian: j, residuals: rw }
+}
+
+/// Whether row `i`'s axis is nearly parallel to the previous one.
+fn nearly_parallel(alpha: f64, tolerance: f64) -> bool {
+    tolerance > 0.0 && alpha.sin().abs() < tolerance.min(core::f64::consts::FRAC_PI_2).sin()
+}
+
+/// Calibrates `nominal` from measurements: identifies which parameters the data determine, fits them
+/// by Levenberg–Marquardt with exact (dual-number) derivatives, and returns the calibrated chain with
+/// the statistics.
+///
+/// The parameters are those of [`Parameter`]: every row's `a`, `alpha`, `d`, `theta`, Hayati's `beta`
+/// on nearly parallel rows ([`Options::parallel_tolerance`]), and the base and tool corrections.
+/// Before fitting, the Jacobian of the residuals at the nominal parameters is scaled column by column
+/// and decomposed with column pivoting; parameters without effect on the measurements (the tool's
+/// rotation with positions only) or that are (nearly) combinations of others (`d1` and the base's
+/// height, joint 1's offset and the base's yaw, two `d`s on parallel axes) stay at their nominal
+/// values, listed in [`Calibration::fixed`] with the reason. The measured positions are the tool
+/// point's, the chain's tool included.
+///
+/// Runs in `O(iterations * parameters * measurements)` forward kinematics; it is generic over `N`
+/// without further bounds, so a command line can call it for a chain whose `N` it matches at run time.
+///
+/// # Errors
+/// [`CalibError::TooFewMeasurements`] for fewer residuals than parameters to fit;
+/// [`CalibError::NonFinite`], [`CalibError::BadQuaternion`], [`CalibError::MixedKinds`] naming the
+/// measurement; [`CalibError::BadOption`], [`CalibError::NoSuchJoint`] for bad options;
+/// [`CalibError::Urdf`] if the fitted model cannot be converted to a chain (non-finite values).
+///
+/// ```
+/// use kin_calib::{calibrate, Measurement, Options};
+/// use kin_core::{Chain, Joint};
+/// use nalgebra::{Point3, Vector2};
+///
+/// // A planar two-link arm whose second link is 2 mm longer than its drawing.
+/// let drawing: Chain<f64, 2> = Chain::new([Joint::revolute(0.0, 0.0, 0.0, 0.0), Joint::revolute(0.5, 0.0, 0.0, 0.0)])?
+///     .with_tool(nalgebra::Translation3::new(0.4, 0.0, 0.0).into());
+/// let real = drawing.clone().with_tool(nalgebra::Translation3::new(0.402, 0.0, 0.0).into());
+/// let measurements: Vec<Measurement<2>> = (0..20)
+///     .map(|k| {
+///         let q = Vector2::new(0.3 * k as f64, 1.0 - 0.1 * k as f64);
+///         Measurement::position(q, Point3::from(real.fk(&q).translation.vector))
+///     })
+///     .collect();
+/// let fit = calibrate(&drawing, &measurements, &Options::default())?;
+/// assert!(fit.before().rms > 1e-3);
+/// assert!(fit.after().rms < 1e-12);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub fn calibrate<const N: usize>(
+    nominal: &Chain<f64, N>,
+    measurements: &[Measurement<N>],
+    options: &Options,
+) -> Result<Calibration<N>, CalibError> {
+    options.check()?;
+    for p in &options.fixed {
+        if p.joint().is_some_and(|i| i >= N) {
+            return Err(CalibError::NoSuchJoint { name: p.to_string(), dof: N });
+        }
+    }
+    let poses = check(measurements)?;
+    let block = if poses { 6 } else { 3 };
+    let problem = Problem { nominal, measurements, block, orientation_weight: options.orientation_weight };
+    let start = nominal_values(nominal);
+
+    // The candidates, base first (so that ties keep the base and fix a joint's parameter).
+    let mut candidates: Vec<Parameter> = crate::Axis::ALL.iter().map(|&a| Parameter::Base(a)).collect();
+    for (i, j) in nominal.joints().iter().enumerate() {
+        candidates.extend([Parameter::A(i), Parameter::Alpha(i)]);
+        if i > 0 && nearly_parallel(j.alpha(), options.parallel_tolerance) {
+            candidates.push(Parameter::Beta(i));
+        }
+        candidates.extend([Parameter::D(i), Parameter::Theta(i)]);
+    }
+    candidates.extend(crate::Axis::ALL.iter().map(|&a| Parameter::Tool(a)));
+    let mut fixed: Vec<Fixed> = Vec::new();
+    candidates.retain(|p| {
+        let masked = options.fixed.contains(p);
+        if masked {
+            fixed.push(Fixed { parameter: *p, reason: FixReason::Masked });
+        }
+        !masked
+    });
+    if problem.rows() < candidates.len() || measurements.is_empty() {
+        return Err(CalibError::TooFewMeasurements {
+            measurements: measurements.len(),
+            residuals: problem.rows(),
+            parameters: candidates.len(),
+        });
+    }
+    let columns: Vec<usize> = candidates.iter().map(|p| p.index(N)).collect();
+    let mut j0 = DMatrix::zeros(problem.rows(), columns.len());
+    problem.jacobian(&start, &columns, &mut j0);
+    let identified = identify(&j0, &columns, N, options.rank_tolerance);
+    fixed.extend(
+        identified.fixed.into_iter().map(|(k, reason)| Fixed { parameter: Parameter::from_index(k, N), reason }),
+    );
+
+    let fitted = levenberg_marquardt(&problem, start.clone(), &identified.free, options.loss, options.max_iterations);
+
+    // Standard errors and the condition number from the scaled Jacobian at the solution.
+    let n = identified.free.len();
+    let mut js = fitted.jacobian.clone();
+    let norms: Vec<f64> = js.column_iter().map(|c| c.norm()).collect();
+    for (c, &s) in norms.iter().enumerate() {
+        if s > 0.0 {
+            js.column_mut(c).unscale_mut(s);
+        }
+    }
+    let svd = js.svd(false, true);
+    let sigma = &svd.singular_values;
+    let condition_number = if n == 0 { 1.0 } else { sigma.max() / sigma.min() };
+    let dof_left = problem.rows().saturating_sub(n);
+    let variance = if dof_left > 0 { fitted.residuals.norm_squared() / dof_left as f64 } else { f64::NAN };
+    let mut std_errors = vec![None; Parameter::count(N)];
+    if let Some(vt) = &svd.v_t {
+        for (c, &k) in identified.free.iter().enumerate() {
+            let mut s = 0.0;
+            for i in 0..sigma.len() {
+                if sigma[i] > 0.0 {
+                    s += (vt[(i, c)] / sigma[i]).powi(2);
+                }
+            }
+            let se = (variance * s).sqrt() / norms[c];
+            std_errors[k] = se.is_finite().then_some(se);
+        }
+    }
+    let free: Vec<Parameter> = identified.free.iter().map(|&k| Parameter::from_index(k, N)).collect();
+    Calibration::new(
+        nominal,
+        measurements,
+        start,
+        fitted.values,
+        free,
+        fixed,
+        std_errors,
+        condition_number,
+        fitted.iterations,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn huber_weights_and_cost() {
+        let r = DVector::from_vec(vec![0.0, 0.0, 1.0, 3.0, 4.0, 0.0]);
+        let mut w = [0.0; 2];
+        let cost = weights(&r, 3, Loss::Huber { delta: 2.0 }, &mut w);
+        assert_eq!(w, [1.0, 0.4]);
+        assert!((cost - (0.5 + 2.0 * (5.0 - 1.0))).abs() < 1e-15);
+        let cost = weights(&r, 3, Loss::Squared, &mut w);
+        assert_eq!(w, [1.0, 1.0]);
+        assert!((cost - 13.0).abs() < 1e-15);
+    }
+
+    #[test]
+    fn identify_fixes_a_duplicate_column() {
+        // Columns 0 and 2 are the same; column 1 is independent; column 3 is zero.
+        let j = DMatrix::from_row_slice(
+            4,
+            4,
+            &[1.0, 0.0, 2.0, 0.0, 1.0, 1.0, 2.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 2.0, 0.0],
+        );
+        let id = identify(&j, &[0, 1, 2, 3], 1, 1e-6);
+        assert_eq!(id.free.len(), 2);
+        assert!(id.free.contains(&1));
+        assert_eq!(id.fixed.len(), 2);
+        assert!(id.fixed.iter().any(|(k, r)| *k == 3 && *r == FixReason::NoEffect));
+        let (k, reason) = id.fixed.iter().find(|(_, r)| matches!(r, FixReason::Dependent { .. })).unwrap();
+        let FixReason::Dependent { on, .. } = reason else { unreachable!() };
+        // column 2 = 2 * column 0, or column 0 = 0.5 * column 2.
+        let expected = if *k == 2 { 2.0 } else { 0.5 };
+        assert_eq!(on.len(), 1);
+        assert!((on[0].1 - expected).abs() < 1e-12, "{on:?}");
+    }
+}
