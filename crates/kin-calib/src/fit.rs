@@ -185,7 +185,10 @@ struct Identified {
 /// 1965): take the column with the most length left, project it out of the others, and stop when what
 /// is left is below `tolerance` of a unit column. Every column not taken is fixed, with the taken
 /// parameters it is (nearly) a combination of.
-fn identify(j: &DMatrix<f64>, candidates: &[usize], dof: usize, tolerance: f64) -> Identified {
+///
+/// The first `first` candidates are taken before the greedy choice starts, in their order (each only if
+/// its remaining length reaches `tolerance`): the parameters an earlier pass already fitted.
+fn identify(j: &DMatrix<f64>, candidates: &[usize], dof: usize, tolerance: f64, first: usize) -> Identified {
     let norms: Vec<f64> = j.column_iter().map(|c| c.norm()).collect();
     let largest = norms.iter().copied().fold(0.0, f64::max);
     let mut fixed = Vec::new();
@@ -200,12 +203,22 @@ fn identify(j: &DMatrix<f64>, candidates: &[usize], dof: usize, tolerance: f64) 
     let scaled: Vec<(usize, DVector<f64>)> = work.clone();
     let mut taken: Vec<usize> = Vec::new(); // indices into `scaled`
     let mut left: Vec<usize> = (0..work.len()).collect();
+    // Positions in `work` of the columns to take first.
+    let mut forced: Vec<usize> = work.iter().enumerate().filter(|(_, (c, _))| *c < first).map(|(i, _)| i).collect();
+    forced.reverse();
     while !left.is_empty() {
-        let best = left.iter().map(|&i| work[i].1.norm()).fold(0.0, f64::max);
-        if best < tolerance {
-            break;
-        }
-        let pos = left.iter().position(|&i| work[i].1.norm() >= best * (1.0 - 1e-9)).unwrap_or(0);
+        let pos = if let Some(i) = forced.pop() {
+            match left.iter().position(|&l| l == i) {
+                Some(pos) if work[i].1.norm() >= tolerance => pos,
+                _ => continue,
+            }
+        } else {
+            let best = left.iter().map(|&i| work[i].1.norm()).fold(0.0, f64::max);
+            if best < tolerance {
+                break;
+            }
+            left.iter().position(|&i| work[i].1.norm() >= best * (1.0 - 1e-9)).unwrap_or(0)
+        };
         let pick = left.remove(pos);
         let q = &work[pick].1 / work[pick].1.norm();
         for &i in &left {
@@ -456,12 +469,30 @@ pub fn calibrate<const N: usize>(
     let columns: Vec<usize> = candidates.iter().map(|p| p.index(N)).collect();
     let mut j0 = DMatrix::zeros(problem.rows(), columns.len());
     problem.jacobian(&start, &columns, &mut j0);
-    let identified = identify(&j0, &columns, N, options.rank_tolerance);
+    let mut identified = identify(&j0, &columns, N, options.rank_tolerance, 0);
+    let mut fitted =
+        levenberg_marquardt(&problem, start.clone(), &identified.free, options.loss, options.max_iterations);
+    // The nominal table can hide what the real arm shows (a tool point on the last axis makes that
+    // axis's tilt invisible at nominal, not on the real arm): identify again at the solution, keeping
+    // what was fitted, and refit from there while that frees more parameters.
+    let mut iterations = fitted.iterations;
+    for _ in 0..3 {
+        let mut order = identified.free.clone();
+        order.extend(columns.iter().filter(|k| !identified.free.contains(k)));
+        let mut j = DMatrix::zeros(problem.rows(), order.len());
+        problem.jacobian(&fitted.values, &order, &mut j);
+        let again = identify(&j, &order, N, options.rank_tolerance, identified.free.len());
+        let more = again.free.len() > identified.free.len();
+        identified = again;
+        if !more {
+            break;
+        }
+        fitted = levenberg_marquardt(&problem, fitted.values, &identified.free, options.loss, options.max_iterations);
+        iterations += fitted.iterations;
+    }
     fixed.extend(
         identified.fixed.into_iter().map(|(k, reason)| Fixed { parameter: Parameter::from_index(k, N), reason }),
     );
-
-    let fitted = levenberg_marquardt(&problem, start.clone(), &identified.free, options.loss, options.max_iterations);
 
     // Standard errors and the condition number from the scaled Jacobian at the solution.
     let n = identified.free.len();
@@ -491,17 +522,7 @@ pub fn calibrate<const N: usize>(
         }
     }
     let free: Vec<Parameter> = identified.free.iter().map(|&k| Parameter::from_index(k, N)).collect();
-    Calibration::new(
-        nominal,
-        measurements,
-        start,
-        fitted.values,
-        free,
-        fixed,
-        std_errors,
-        condition_number,
-        fitted.iterations,
-    )
+    Calibration::new(nominal, measurements, start, fitted.values, free, fixed, std_errors, condition_number, iterations)
 }
 
 #[cfg(test)]
@@ -528,7 +549,7 @@ mod tests {
             4,
             &[1.0, 0.0, 2.0, 0.0, 1.0, 1.0, 2.0, 0.0, 0.0, 1.0, 0.0, 0.0, 1.0, 0.0, 2.0, 0.0],
         );
-        let id = identify(&j, &[0, 1, 2, 3], 1, 1e-6);
+        let id = identify(&j, &[0, 1, 2, 3], 1, 1e-6, 0);
         assert_eq!(id.free.len(), 2);
         assert!(id.free.contains(&1));
         assert_eq!(id.fixed.len(), 2);

@@ -34,6 +34,7 @@ mod fit;
 mod measurement;
 mod model;
 mod result;
+pub mod synthetic;
 
 pub use error::CalibError;
 pub use fit::{Loss, Options, calibrate};

@@ -51,7 +51,9 @@ impl fmt::Display for FixReason {
                     } else {
                         ""
                     };
-                    write!(f, "{}{sign}{:.3} {p}", if i > 0 { " " } else { "" }, c.abs())?;
+                    let c = c.abs();
+                    let c = if c >= 0.01 { format!("{c:.3}") } else { format!("{c:.2e}") };
+                    write!(f, "{}{sign}{c} {p}", if i > 0 { " " } else { "" })?;
                 }
                 write!(f, " (independent part {independent:.1e})")
             }
