@@ -18,8 +18,9 @@ pub enum Loss {
     /// target, a bumped tracker) pulls the fit with a bounded force. Solved by iteratively reweighted
     /// least squares inside Levenberg–Marquardt.
     Huber {
-        /// The residual (metres) where the loss turns from squared to linear; a few times the
-        /// measurement noise, e.g. `3 * 0.087e-3` for 0.05 mm per axis.
+        /// The residual (metres) where the loss turns from squared to linear: a little above the
+        /// noise's RMS, e.g. `0.15e-3` for 0.05 mm per axis (0.087 mm RMS). Each gross error still
+        /// pulls with a force of `delta`, so the bias left is about the outliers' share times `delta`.
         delta: f64,
     },
 }
@@ -304,8 +305,8 @@ fn levenberg_marquardt<const N: usize>(
         problem.jacobian(&x, free, &mut j);
         let mut jw = j.clone();
         let mut rw = r.clone();
-        for k in 0..count {
-            let s = w[k].sqrt();
+        for (k, wk) in w.iter().enumerate() {
+            let s = wk.sqrt();
             for i in 0..problem.block {
                 let row = problem.block * k + i;
                 rw[row] *= s;
@@ -367,8 +368,8 @@ fn levenberg_marquardt<const N: usize>(
     // The weighted Jacobian at the solution, for standard errors and the condition number.
     problem.jacobian(&x, free, &mut j);
     let mut rw = r.clone();
-    for k in 0..count {
-        let s = w[k].sqrt();
+    for (k, wk) in w.iter().enumerate() {
+        let s = wk.sqrt();
         for i in 0..problem.block {
             let row = problem.block * k + i;
             rw[row] *= s;
@@ -528,6 +529,115 @@ pub fn calibrate<const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::PER_ROW;
+    use crate::synthetic::{Perturbation, Rng, configurations, measure_poses, perturb};
+    use kin_core::Joint;
+    use nalgebra::SVector;
+    use proptest::prelude::*;
+
+    /// Model values with every parameter moved a little, Hayati's betas included.
+    fn jittered<const N: usize>(chain: &Chain<f64, N>, seed: u64) -> Vec<f64> {
+        let mut rng = Rng::new(seed);
+        nominal_values(chain).iter().map(|&v| v + rng.symmetric(2e-2)).collect()
+    }
+
+    /// The dual-number Jacobian equals central finite differences of the residuals, for position and
+    /// pose residuals, at a point where every parameter (beta too) is non-zero.
+    fn check_jacobian<const N: usize>(chain: &Chain<f64, N>, seed: u64) {
+        let truth = perturb(chain, &Perturbation::default(), seed);
+        let qs = configurations(chain, 20, seed + 1);
+        let measurements = measure_poses(&truth, &qs, 1e-4, 1e-3, seed + 2);
+        let problem = Problem { nominal: chain, measurements: &measurements, block: 6, orientation_weight: 0.3 };
+        let p = jittered(chain, seed + 3);
+        let columns: Vec<usize> = (0..Parameter::count(N)).collect();
+        let mut j = DMatrix::zeros(problem.rows(), columns.len());
+        problem.jacobian(&p, &columns, &mut j);
+        let (mut plus, mut minus) = (DVector::zeros(problem.rows()), DVector::zeros(problem.rows()));
+        let h = 1e-6;
+        for (c, &k) in columns.iter().enumerate() {
+            let mut q = p.clone();
+            q[k] = p[k] + h;
+            problem.residuals(&q, &mut plus);
+            q[k] = p[k] - h;
+            problem.residuals(&q, &mut minus);
+            let fd = (&plus - &minus) / (2.0 * h);
+            let err = (&fd - j.column(c)).amax();
+            assert!(err < 1e-8 * (1.0 + fd.amax()), "column {} ({}): {err}", c, Parameter::from_index(k, N));
+        }
+    }
+
+    #[test]
+    fn jacobian_is_finite_differences() {
+        check_jacobian(&kin_robots::ur5::<f64>(), 1);
+        check_jacobian(&kin_robots::panda::<f64>(), 2);
+        let slide: Chain<f64, 3> = Chain::new([
+            Joint::revolute(0.0, 0.0, 0.3, 0.0),
+            Joint::prismatic(0.1, 0.4, 0.2, 0.5).with_limits(0.0, 0.4),
+            Joint::revolute(0.2, -1.0, 0.1, 0.3),
+        ])
+        .unwrap()
+        .with_tool(nalgebra::Translation3::new(0.05, 0.0, 0.1).into());
+        check_jacobian(&slide, 3);
+    }
+
+    /// With beta = 0 the model's forward kinematics is kin-core's `Chain::fk`, and its dual-number
+    /// derivatives with respect to the rows' parameters are those of `Chain<Dual64, N>`.
+    #[test]
+    fn model_is_kin_cores_chain() {
+        let nominal = kin_robots::puma560::<f64>();
+        let truth = perturb(&nominal, &Perturbation::default(), 5);
+        // The truth's rows as model values around the nominal base and tool.
+        let mut values = nominal_values(&truth);
+        let base_shift = truth.base() * nominal.base().inverse();
+        let t = base_shift.translation.vector;
+        let (rx, ry, rz) = base_shift.rotation.euler_angles();
+        values[PER_ROW * 6..PER_ROW * 6 + 6].copy_from_slice(&[t.x, t.y, t.z, rx, ry, rz]);
+        let tt = truth.tool().translation.vector - nominal.tool().translation.vector;
+        values[PER_ROW * 6 + 6..PER_ROW * 6 + 9].copy_from_slice(&[tt.x, tt.y, tt.z]);
+        for q in configurations(&nominal, 30, 6) {
+            let (r, p) = tool_pose(&nominal, &values, &q);
+            let fk = truth.fk_matrix(&q);
+            assert!((p - fk.translation.vector).norm() < 1e-14);
+            assert!((r - fk.rotation.matrix()).amax() < 1e-14);
+            for (k, name) in [(0usize, "a"), (1, "alpha"), (3, "d"), (4, "theta")] {
+                for i in 0..6 {
+                    let mut dual: Vec<Dual64> = values.iter().map(|&x| Dual64::from_re(x)).collect();
+                    dual[PER_ROW * i + k].eps = 1.0;
+                    let (_, pd) = tool_pose(&nominal, &dual, &q);
+                    let rows: [Joint<Dual64>; 6] = core::array::from_fn(|row| {
+                        let j = truth.joints()[row];
+                        let s = |x: f64, n: &str| Dual64::new(x, if row == i && name == n { 1.0 } else { 0.0 });
+                        Joint::revolute(s(j.a(), "a"), s(j.alpha(), "alpha"), s(j.d(), "d"), s(j.theta(), "theta"))
+                    });
+                    let dual_chain: Chain<Dual64, 6> = Chain::new(rows)
+                        .unwrap()
+                        .with_base(nalgebra::convert(*truth.base()))
+                        .with_tool(nalgebra::convert(*truth.tool()));
+                    let qd = SVector::<Dual64, 6>::from_fn(|k, _| Dual64::from_re(q[k]));
+                    let v = dual_chain.fk_matrix(&qd).translation.vector;
+                    for c in 0..3 {
+                        assert!((v[c].eps - pd[c].eps).abs() < 1e-13, "{name}{}: {} vs {}", i + 1, v[c].eps, pd[c].eps);
+                    }
+                }
+            }
+        }
+    }
+
+    proptest! {
+        /// The model at its nominal values is the nominal chain, for random tables.
+        #[test]
+        fn nominal_model_is_the_chain(rows in proptest::collection::vec((-1.0..1.0f64, -3.0..3.0f64, -1.0..1.0f64, -3.0..3.0f64), 4), q in proptest::collection::vec(-3.0..3.0f64, 4)) {
+            let joints: [Joint<f64>; 4] = core::array::from_fn(|i| Joint::revolute(rows[i].0, rows[i].1, rows[i].2, rows[i].3));
+            let chain = Chain::new(joints).unwrap()
+                .with_base(nalgebra::Isometry3::new(nalgebra::Vector3::new(0.1, -0.2, 0.3), nalgebra::Vector3::new(0.3, 0.2, -0.1)))
+                .with_tool(nalgebra::Isometry3::new(nalgebra::Vector3::new(0.0, 0.05, 0.1), nalgebra::Vector3::new(-0.2, 0.1, 0.4)));
+            let q = SVector::<f64, 4>::from_column_slice(&q);
+            let (r, p) = tool_pose(&chain, &nominal_values(&chain), &q);
+            let fk = chain.fk_matrix(&q);
+            prop_assert!((p - fk.translation.vector).norm() < 1e-13);
+            prop_assert!((r - fk.rotation.matrix()).amax() < 1e-13);
+        }
+    }
 
     #[test]
     fn huber_weights_and_cost() {
