@@ -495,8 +495,41 @@ pub fn calibrate<const N: usize>(
         identified.fixed.into_iter().map(|(k, reason)| Fixed { parameter: Parameter::from_index(k, N), reason }),
     );
 
-    // Standard errors and the condition number from the scaled Jacobian at the solution.
-    let n = identified.free.len();
+    let (mut condition_number, mut std_errors) = statistics(&fitted, &identified.free, problem.rows(), N);
+    // Hayati's twist is kept only where the data show it: a beta within three standard errors of 0 is
+    // set to 0 (its row is then plain modified DH, which needs no large d for it) and the rest refitted.
+    let insignificant: Vec<(usize, f64, f64)> = identified
+        .free
+        .iter()
+        .filter(|&&k| matches!(Parameter::from_index(k, N), Parameter::Beta(_)))
+        .filter_map(|&k| {
+            let se = std_errors[k]?;
+            (fitted.values[k].abs() <= 3.0 * se && se > 0.0).then_some((k, fitted.values[k], se))
+        })
+        .collect();
+    if !insignificant.is_empty() {
+        let mut values = fitted.values.clone();
+        for &(k, value, std_error) in &insignificant {
+            values[k] = 0.0;
+            identified.free.retain(|&f| f != k);
+            fixed.push(Fixed {
+                parameter: Parameter::from_index(k, N),
+                reason: FixReason::NotSignificant { value, std_error },
+            });
+        }
+        fitted = levenberg_marquardt(&problem, values, &identified.free, options.loss, options.max_iterations);
+        iterations += fitted.iterations;
+        (condition_number, std_errors) = statistics(&fitted, &identified.free, problem.rows(), N);
+    }
+    let free: Vec<Parameter> = identified.free.iter().map(|&k| Parameter::from_index(k, N)).collect();
+    Calibration::new(nominal, measurements, start, fitted.values, free, fixed, std_errors, condition_number, iterations)
+}
+
+/// The condition number of the column-scaled Jacobian at the solution, and each free parameter's
+/// standard error: `sqrt(s^2 (J^T J)^-1)` with `s^2` the residuals' variance (sum of squares over the
+/// residual degrees of freedom).
+fn statistics(fitted: &Fitted, free: &[usize], rows: usize, dof: usize) -> (f64, Vec<Option<f64>>) {
+    let n = free.len();
     let mut js = fitted.jacobian.clone();
     let norms: Vec<f64> = js.column_iter().map(|c| c.norm()).collect();
     for (c, &s) in norms.iter().enumerate() {
@@ -507,11 +540,11 @@ pub fn calibrate<const N: usize>(
     let svd = js.svd(false, true);
     let sigma = &svd.singular_values;
     let condition_number = if n == 0 { 1.0 } else { sigma.max() / sigma.min() };
-    let dof_left = problem.rows().saturating_sub(n);
+    let dof_left = rows.saturating_sub(n);
     let variance = if dof_left > 0 { fitted.residuals.norm_squared() / dof_left as f64 } else { f64::NAN };
-    let mut std_errors = vec![None; Parameter::count(N)];
+    let mut std_errors = vec![None; Parameter::count(dof)];
     if let Some(vt) = &svd.v_t {
-        for (c, &k) in identified.free.iter().enumerate() {
+        for (c, &k) in free.iter().enumerate() {
             let mut s = 0.0;
             for i in 0..sigma.len() {
                 if sigma[i] > 0.0 {
@@ -522,8 +555,7 @@ pub fn calibrate<const N: usize>(
             std_errors[k] = se.is_finite().then_some(se);
         }
     }
-    let free: Vec<Parameter> = identified.free.iter().map(|&k| Parameter::from_index(k, N)).collect();
-    Calibration::new(nominal, measurements, start, fitted.values, free, fixed, std_errors, condition_number, iterations)
+    (condition_number, std_errors)
 }
 
 #[cfg(test)]

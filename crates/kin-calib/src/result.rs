@@ -31,6 +31,14 @@ pub enum FixReason {
         /// [`Options::rank_tolerance`](crate::Options::rank_tolerance)).
         independent: f64,
     },
+    /// Hayati's twist `beta` came out within three standard errors of 0: the data do not show a tilt
+    /// of this axis, so it is set to 0 (plain modified DH for the row) and the rest refitted.
+    NotSignificant {
+        /// The fitted value (radians).
+        value: f64,
+        /// Its standard error (radians).
+        std_error: f64,
+    },
 }
 
 impl fmt::Display for FixReason {
@@ -56,6 +64,9 @@ impl fmt::Display for FixReason {
                     write!(f, "{}{sign}{c} {p}", if i > 0 { " " } else { "" })?;
                 }
                 write!(f, " (independent part {independent:.1e})")
+            }
+            FixReason::NotSignificant { value, std_error } => {
+                write!(f, "set to 0: fitted {value:.2e} rad is within 3 standard errors ({std_error:.2e} rad)")
             }
         }
     }

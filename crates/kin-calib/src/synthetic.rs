@@ -209,3 +209,29 @@ pub fn measure_poses<const N: usize>(
         })
         .collect()
 }
+
+/// A "true" arm whose nearly parallel axes are also tilted sideways: `perturb(nominal, p, seed)`, then
+/// every row `i >= 2` whose axis is parallel to the previous one (`sin alpha_{i-1} = 0` in the
+/// nominal table) turned by a uniform angle in `±tilt` about `y_{i-1}` (Hayati's twist). Modified DH
+/// can hold such an arm only with a far-away common normal: the returned chain (converted exactly
+/// by kin-urdf) has `d` values of about `|a| / tilt`, as real UR arms' factory tables do.
+///
+/// ```
+/// use kin_calib::synthetic::{tilted, Perturbation};
+///
+/// let truth = tilted(&kin_robots::ur5::<f64>(), &Perturbation::default(), 0.05f64.to_radians(), 3);
+/// assert!(truth.joints().iter().any(|j| j.d().abs() > 10.0));
+/// ```
+pub fn tilted<const N: usize>(nominal: &Chain<f64, N>, p: &Perturbation, tilt: f64, seed: u64) -> Chain<f64, N> {
+    let base = perturb(nominal, p, seed);
+    let mut rng = Rng::new(seed ^ 0x5EED);
+    let mut values = crate::model::nominal_values(&base);
+    // Base and tool are the perturbed chain's own: express them as corrections of themselves.
+    for (i, j) in nominal.joints().iter().enumerate() {
+        if i > 0 && j.alpha().sin().abs() < 1e-12 {
+            values[crate::model::PER_ROW * i + 2] = rng.symmetric(tilt);
+        }
+    }
+    let xml = crate::result::model_urdf(&base, &values, "tilted");
+    kin_urdf::load_table(&xml, "base_link", "tool").and_then(|t| t.to_chain()).unwrap_or(base)
+}

@@ -84,6 +84,8 @@ fn check_noisy<const N: usize>(name: &str, nominal: &Chain<f64, N>, seed: u64) {
     let after = c.fit.after().rms;
     assert!(after > 0.07e-3 && after < 0.1e-3, "{name}: train rms {after}");
     assert_small(name, &c);
+    // Hayati's twists the noise alone made are dismissed, so the chain itself stays small too.
+    assert!(largest_length(c.fit.chain()) < 1.0, "{name}: the chain has a length past a metre");
     // The truth is within a few standard errors of the fit, for the parameters both tables share
     // exactly (the base and the tool are the other corrections' reference, so they are not compared).
     let _ = &c.truth;
@@ -105,4 +107,48 @@ fn puma560_exact_and_noisy() {
 fn panda_exact_and_noisy() {
     check_noise_free("panda", &kin_robots::panda::<f64>(), 60);
     check_noisy("panda", &kin_robots::panda::<f64>(), 70);
+}
+
+/// A UR5 whose parallel axes are also tilted sideways by up to 0.05° (as real ones are: UR's factory
+/// tables then carry d values of hundreds of metres). With Hayati's twist the fitted parameters stay
+/// small and the fit is exact; plain modified DH cannot reach that arm with small parameters.
+#[test]
+fn ur5_with_tilted_parallel_axes() {
+    let nominal = kin_robots::ur5::<f64>();
+    let truth = kin_calib::synthetic::tilted(&nominal, &Perturbation::default(), 0.05f64.to_radians(), 80);
+    println!("true table's largest |a|, |d|: {:.1} m", largest_length(&truth));
+    let qs = configurations(&nominal, 1000, 81);
+    let (train, test) = qs.split_at(700);
+    let test = measure(&truth, test, 0.0, 0);
+    for (sigma, bound) in [(0.0, 1e-9), (0.05e-3, 0.02e-3)] {
+        let m = measure(&truth, train, sigma, 82);
+        let fit = calibrate(&nominal, &m, &Options::default()).unwrap();
+        let c = Campaign {
+            truth: truth.clone(),
+            test_rms: fit.evaluate(&test).rms,
+            test_max: fit.evaluate(&test).max,
+            fit,
+        };
+        show("ur5 tilted, hayati", &c);
+        assert!(c.test_rms < bound, "hayati, noise {sigma}: test rms {}", c.test_rms);
+        assert_small("ur5 tilted", &c);
+        // The tilts are found (not dismissed as noise), and the condition number stays modest.
+        assert!(
+            c.fit.free().contains(&kin_calib::Parameter::Beta(2))
+                && c.fit.free().contains(&kin_calib::Parameter::Beta(3))
+        );
+        assert!(c.fit.condition_number() < 1e3);
+        let plain = Options { parallel_tolerance: 0.0, ..Options::default() };
+        let fit = calibrate(&nominal, &m, &plain).unwrap();
+        let c = Campaign {
+            truth: truth.clone(),
+            test_rms: fit.evaluate(&test).rms,
+            test_max: fit.evaluate(&test).max,
+            fit,
+        };
+        show("ur5 tilted, plain mdh", &c);
+        // The trap: without Hayati's twist, lengths run far past a metre and the conditioning is poor.
+        let largest = c.fit.free().iter().filter(|p| p.is_length()).map(|&p| c.fit.value(p).abs()).fold(0.0, f64::max);
+        assert!(largest > 10.0 && c.fit.condition_number() > 1e5, "plain: {largest} m, {}", c.fit.condition_number());
+    }
 }
