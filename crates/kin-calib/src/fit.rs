@@ -5,7 +5,7 @@ use nalgebra::{DMatrix, DVector, RealField, Vector3};
 use num_dual::Dual64;
 
 use crate::measurement::{Measurement, check};
-use crate::model::{Parameter, nominal_values, tool_pose};
+use crate::model::{PER_ROW, Parameter, Rigid, base, compose, nominal_values, row, split_frames, tool, tool_pose};
 use crate::{CalibError, Calibration, FixReason, Fixed};
 
 /// The loss applied to each measurement's residual (its position error, with the weighted orientation
@@ -108,7 +108,12 @@ impl<const N: usize> Problem<'_, N> {
     /// Measurement `m`'s residual block (the first `block` entries are used).
     #[inline]
     fn residual<T: RealField + Copy>(&self, p: &[T], m: &Measurement<N>) -> [T; 6] {
-        let (r, t) = tool_pose(self.nominal, p, &m.q);
+        self.residual_of(tool_pose(self.nominal, p, &m.q), m)
+    }
+
+    /// The residual block of a computed tool pose.
+    #[inline]
+    fn residual_of<T: RealField + Copy>(&self, (r, t): Rigid<T>, m: &Measurement<N>) -> [T; 6] {
         let target: Vector3<T> = m.position.coords.map(nalgebra::convert);
         let e = t - target;
         let mut out = [e.x, e.y, e.z, T::zero(), T::zero(), T::zero()];
@@ -135,12 +140,33 @@ impl<const N: usize> Problem<'_, N> {
 
     /// The residuals' Jacobian with respect to the parameters at positions `columns`: one forward
     /// pass of dual numbers per column, the parameter's derivative seeded to 1.
+    ///
+    /// The tool pose is `prefix_i * A_i(p) * suffix_i` for a parameter `p` of row `i` (the base's and
+    /// the tool's likewise), and only `A_i` depends on `p`: each column evaluates that one factor in
+    /// dual numbers between the measurement's `f64` prefix and suffix, computed once per Jacobian.
     pub fn jacobian(&self, p: &[f64], columns: &[usize], out: &mut DMatrix<f64>) {
         let mut dual: Vec<Dual64> = p.iter().map(|&x| Dual64::from_re(x)).collect();
+        let count = self.measurements.len();
+        let (mut prefix, mut suffix) = (Vec::with_capacity(count * (N + 1)), Vec::with_capacity(count * (N + 1)));
+        for m in self.measurements {
+            split_frames(self.nominal, p, &m.q, &mut prefix, &mut suffix);
+        }
+        let lift = |(r, t): &Rigid<f64>| -> Rigid<Dual64> { (r.map(Dual64::from_re), t.map(Dual64::from_re)) };
         for (c, &k) in columns.iter().enumerate() {
             dual[k].eps = 1.0;
-            for (row, m) in self.measurements.iter().enumerate() {
-                let r = self.residual(&dual, m);
+            for (row_index, m) in self.measurements.iter().enumerate() {
+                let at = |i: usize| row_index * (N + 1) + i;
+                let pose = if k < PER_ROW * N {
+                    let i = k / PER_ROW;
+                    let a = row(self.nominal.joints()[i].kind(), &dual[PER_ROW * i..PER_ROW * (i + 1)], m.q[i]);
+                    compose(&compose(&lift(&prefix[at(i)]), &a), &lift(&suffix[at(i + 1)]))
+                } else if k < PER_ROW * N + 6 {
+                    compose(&base(self.nominal.base(), &dual[PER_ROW * N..PER_ROW * N + 6]), &lift(&suffix[at(0)]))
+                } else {
+                    compose(&lift(&prefix[at(N)]), &tool(self.nominal.tool(), &dual[PER_ROW * N + 6..PER_ROW * N + 12]))
+                };
+                let row = row_index;
+                let r = self.residual_of(pose, m);
                 for (i, x) in r.iter().take(self.block).enumerate() {
                     out[(self.block * row + i, c)] = x.eps;
                 }

@@ -278,8 +278,19 @@ pub(crate) fn tool_pose<T: RealField + Copy, const N: usize>(
     p: &[T],
     q: &SVector<f64, N>,
 ) -> Rigid<T> {
-    let (mut r, mut t) = base(nominal.base(), &p[PER_ROW * N..PER_ROW * N + 6]);
-    for (i, joint) in nominal.joints().iter().enumerate() {
+    let frame = base(nominal.base(), &p[PER_ROW * N..PER_ROW * N + 6]);
+    tool_pose_from(nominal, p, q, 0, frame)
+}
+
+fn tool_pose_from<T: RealField + Copy, const N: usize>(
+    nominal: &Chain<f64, N>,
+    p: &[T],
+    q: &SVector<f64, N>,
+    from: usize,
+    frame: Rigid<T>,
+) -> Rigid<T> {
+    let (mut r, mut t) = frame;
+    for (i, joint) in nominal.joints().iter().enumerate().skip(from) {
         let (ri, ti) = row(joint.kind(), &p[PER_ROW * i..PER_ROW * (i + 1)], q[i]);
         t += r * ti;
         r *= ri;
@@ -288,6 +299,40 @@ pub(crate) fn tool_pose<T: RealField + Copy, const N: usize>(
     t += r * tt;
     r *= rt;
     (r, t)
+}
+
+/// `a * b` for rigid transforms.
+#[inline(always)]
+pub(crate) fn compose<T: RealField + Copy>(a: &Rigid<T>, b: &Rigid<T>) -> Rigid<T> {
+    (a.0 * b.0, a.1 + a.0 * b.1)
+}
+
+/// For one configuration, in `f64`: `prefix[i]` is the world pose of frame {i} (the base times rows
+/// `0..i`), `suffix[i]` the product of rows `i..N` and the tool (so `prefix[i] * suffix[i]` is the
+/// tool's world pose for every `i`). Both are `N + 1` long.
+pub(crate) fn split_frames<const N: usize>(
+    nominal: &Chain<f64, N>,
+    p: &[f64],
+    q: &SVector<f64, N>,
+    prefix: &mut Vec<Rigid<f64>>,
+    suffix: &mut Vec<Rigid<f64>>,
+) {
+    let rows: [Rigid<f64>; N] =
+        core::array::from_fn(|i| row(nominal.joints()[i].kind(), &p[PER_ROW * i..PER_ROW * (i + 1)], q[i]));
+    let mut f = base(nominal.base(), &p[PER_ROW * N..PER_ROW * N + 6]);
+    for r in &rows {
+        prefix.push(f);
+        f = compose(&f, r);
+    }
+    prefix.push(f);
+    let start = suffix.len();
+    let mut s = tool(nominal.tool(), &p[PER_ROW * N + 6..PER_ROW * N + 12]);
+    suffix.push(s);
+    for r in rows.iter().rev() {
+        s = compose(r, &s);
+        suffix.push(s);
+    }
+    suffix[start..].reverse();
 }
 
 #[cfg(test)]
