@@ -291,6 +291,22 @@ impl<const N: usize> Calibration<N> {
         RobotFile::from_chain(&self.chain, name, joint_names)
     }
 
+    /// The calibrated chain as a robot file with the robot's and joints' names of `original` (the file
+    /// the nominal chain was read from); joints past `original`'s are numbered `joint_i`.
+    ///
+    /// ```no_run
+    /// # fn f(fit: &kin_calib::Calibration<6>, original: &kin_core::robot_file::RobotFile) -> Result<(), Box<dyn std::error::Error>> {
+    /// std::fs::write("calibrated.toml", fit.to_robot_file_like(original).to_toml()?)?;
+    /// # Ok(()) }
+    /// ```
+    pub fn to_robot_file_like(&self, original: &RobotFile) -> RobotFile {
+        let mut file = RobotFile::from_chain(&self.chain, &original.name, [""; N]);
+        for (i, entry) in file.joints.iter_mut().enumerate() {
+            entry.name = original.joints.get(i).map(|j| j.name.clone()).unwrap_or_else(|| format!("joint_{}", i + 1));
+        }
+        file
+    }
+
     /// The fitted model as URDF, in Hayati's form (each row as fixed joints `RotX(alpha)`,
     /// `RotY(beta) TransX(a)` and a movable joint at `RotZ(theta) TransZ(d)`): links `base_link` to
     /// `tool`, joints `joint_1` .. `joint_N`. Importing it with [`kin_urdf::load_chain`] from

@@ -193,3 +193,19 @@ fn exports_reimport_to_the_same_fk() {
     assert!(text.contains("fixed at nominal") && text.contains("d1"), "{text}");
     let _ = SVector::<f64, 6>::zeros();
 }
+
+#[test]
+fn robot_file_keeps_the_names() {
+    let original = RobotFile::from_toml(
+        &std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../kin-robots/robots/ur5.toml")).unwrap(),
+    )
+    .unwrap();
+    let nominal: kin_core::Chain<f64, 6> = original.to_chain().unwrap();
+    let (_, m) = ur5_campaign(200, 0.0, 17);
+    let fit = calibrate(&nominal, &m, &Options::default()).unwrap();
+    let file = fit.to_robot_file_like(&original);
+    assert_eq!(file.name, "ur5");
+    assert_eq!(file.joint_names(), original.joint_names());
+    let back: kin_core::Chain<f64, 6> = RobotFile::from_toml(&file.to_toml().unwrap()).unwrap().to_chain().unwrap();
+    assert_eq!(&back, fit.chain());
+}
