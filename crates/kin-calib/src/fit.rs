@@ -420,8 +420,11 @@ fn nearly_parallel(alpha: f64, tolerance: f64) -> bool {
 /// and decomposed with column pivoting; parameters without effect on the measurements (the tool's
 /// rotation with positions only) or that are (nearly) combinations of others (`d1` and the base's
 /// height, joint 1's offset and the base's yaw, two `d`s on parallel axes) stay at their nominal
-/// values, listed in [`Calibration::fixed`] with the reason. The measured positions are the tool
-/// point's, the chain's tool included.
+/// values, listed in [`Calibration::fixed`] with the reason. After the fit the decomposition is
+/// repeated at the solution (the nominal table can hide what the real arm shows) and the fit resumed
+/// if that frees more parameters; a Hayati `beta` within three standard errors of zero is then set to
+/// 0 and the rest refitted. The measured positions are the tool point's, the chain's tool included.
+/// Non-finite measurements are refused (see Errors); nothing is silently NaN.
 ///
 /// Runs in `O(iterations * parameters * measurements)` forward kinematics; it is generic over `N`
 /// without further bounds, so a command line can call it for a chain whose `N` it matches at run time.

@@ -26,6 +26,48 @@
 //! println!("{}", fit.report());
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
+//!
+//! # For a command line: `N` known at run time
+//!
+//! [`calibrate`] is generic over `N` with no further bounds, so a command matches the robot file's
+//! number of joints once and runs the sized code; [`read_csv`] checks the file's columns against that
+//! run-time number.
+//!
+//! ```
+//! use kin_core::robot_file::RobotFile;
+//!
+//! /// Calibrated robot file (TOML) and report (text or JSON) for a robot file and a CSV.
+//! fn calibrate_file(robot: &RobotFile, csv: &str, json: bool) -> Result<(String, String), Box<dyn std::error::Error>> {
+//!     fn run<const N: usize>(robot: &RobotFile, csv: &str, json: bool) -> Result<(String, String), Box<dyn std::error::Error>> {
+//!         let nominal: kin_core::Chain<f64, N> = robot.to_chain()?;
+//!         let measurements = kin_calib::read_csv(csv, N)?.to_measurements::<N>()?;
+//!         let fit = kin_calib::calibrate(&nominal, &measurements, &kin_calib::Options::default())?;
+//!         let report = if json { fit.report().to_json() } else { fit.report().to_string() };
+//!         Ok((fit.to_robot_file_like(robot).to_toml()?, report))
+//!     }
+//!     match robot.dof() {
+//!         6 => run::<6>(robot, csv, json),
+//!         7 => run::<7>(robot, csv, json),
+//!         n => Err(format!("{n} joints are not supported").into()),
+//!     }
+//! }
+//!
+//! // A simulated campaign for the UR5's robot file.
+//! use kin_calib::synthetic::{configurations, measure, perturb, Perturbation};
+//! let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../kin-robots/robots/ur5.toml"))?;
+//! let robot = RobotFile::from_toml(&text)?;
+//! let ur5: kin_core::Chain<f64, 6> = robot.to_chain()?;
+//! let truth = perturb(&ur5, &Perturbation::default(), 1);
+//! let csv = kin_calib::to_csv(&measure(&truth, &configurations(&ur5, 100, 2), 0.0, 3));
+//! let (toml, json) = calibrate_file(&robot, &csv, true)?;
+//! let report: serde_json::Value = serde_json::from_str(&json)?;
+//! assert!(report["rms_before"].as_f64().unwrap() > 1e-3);
+//! assert!(report["rms_after"].as_f64().unwrap() < 1e-9);
+//! let calibrated: kin_core::Chain<f64, 6> = RobotFile::from_toml(&toml)?.to_chain()?;
+//! let q = nalgebra::SVector::<f64, 6>::from_fn(|i, _| 0.2 * i as f64);
+//! assert!((calibrated.fk(&q).translation.vector - truth.fk(&q).translation.vector).norm() < 1e-9);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![forbid(unsafe_code)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 

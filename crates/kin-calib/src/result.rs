@@ -273,7 +273,8 @@ impl<const N: usize> Calibration<N> {
         &self.model_after
     }
 
-    /// The calibrated chain's errors on other measurements (a test set).
+    /// The calibrated chain's errors on other measurements (a test set). Non-finite measurements give
+    /// NaN statistics (they are not checked here; [`calibrate`](crate::calibrate) checks its own).
     pub fn evaluate(&self, measurements: &[Measurement<N>]) -> Residuals {
         residuals(&self.chain, measurements)
     }
