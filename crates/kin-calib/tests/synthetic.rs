@@ -47,7 +47,7 @@ fn show<const N: usize>(name: &str, c: &Campaign<N>) {
         largest_length(c.fit.chain()),
     );
     println!("{}", c.fit.report());
-    let _ = &c.truth;
+    println!("true table's largest |a|, |d|: {:.4} m", largest_length(&c.truth));
 }
 
 /// Noise-free: within 1e-9 m RMS of the true arm on the test configurations, and no length past a
@@ -86,9 +86,6 @@ fn check_noisy<const N: usize>(name: &str, nominal: &Chain<f64, N>, seed: u64) {
     assert_small(name, &c);
     // Hayati's twists the noise alone made are dismissed, so the chain itself stays small too.
     assert!(largest_length(c.fit.chain()) < 1.0, "{name}: the chain has a length past a metre");
-    // The truth is within a few standard errors of the fit, for the parameters both tables share
-    // exactly (the base and the tool are the other corrections' reference, so they are not compared).
-    let _ = &c.truth;
 }
 
 #[test]
@@ -150,5 +147,37 @@ fn ur5_with_tilted_parallel_axes() {
         // The trap: without Hayati's twist, lengths run far past a metre and the conditioning is poor.
         let largest = c.fit.free().iter().filter(|p| p.is_length()).map(|&p| c.fit.value(p).abs()).fold(0.0, f64::max);
         assert!(largest > 10.0 && c.fit.condition_number() > 1e5, "plain: {largest} m, {}", c.fit.condition_number());
+    }
+}
+
+mod laws {
+    use super::*;
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(6))]
+
+        /// Any arm within the perturbation of the nominal UR5 or Puma is recovered from exact
+        /// measurements: positions at fresh configurations agree to 1e-9 m.
+        #[test]
+        fn exact_measurements_recover_the_arm(seed in any::<u64>(), puma in any::<bool>()) {
+            let nominal = if puma { kin_robots::puma560::<f64>() } else { kin_robots::ur5::<f64>() };
+            let truth = perturb(&nominal, &Perturbation::default(), seed);
+            let qs = configurations(&nominal, 150, seed ^ 1);
+            let fit = calibrate(&nominal, &measure(&truth, &qs[..100], 0.0, 0), &Options::default()).unwrap();
+            let test = fit.evaluate(&measure(&truth, &qs[100..], 0.0, 0));
+            prop_assert!(test.rms < 1e-9, "test rms {}", test.rms);
+        }
+
+        /// Calibrating the nominal arm's own exact measurements changes nothing.
+        #[test]
+        fn the_nominal_is_a_fixed_point(seed in any::<u64>()) {
+            let nominal = kin_robots::panda::<f64>();
+            let qs = configurations(&nominal, 60, seed);
+            let fit = calibrate(&nominal, &measure(&nominal, &qs, 0.0, 0), &Options::default()).unwrap();
+            for (p, change) in fit.changes() {
+                prop_assert!(change.abs() < 1e-12, "{p} moved by {change}");
+            }
+        }
     }
 }
