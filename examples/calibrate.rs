@@ -32,7 +32,15 @@ fn main() -> Result<(), Box<dyn Error>> {
             other => return Err(format!("unknown argument {other:?}; usage: calibrate [--out DIR] [--runs K]").into()),
         }
     }
-    std::fs::create_dir_all(&out)?;
+    let svg = run(&out, runs, &mut std::io::stdout().lock())?;
+    println!("wrote {} and the campaign's files in {}", svg.display(), out.display());
+    Ok(())
+}
+
+/// Runs the campaign, prints the report and the figures to `w`, writes the files into `out` and
+/// returns the SVG's path; the fits are timed `runs` times.
+pub fn run(out: &Path, runs: usize, w: &mut impl std::io::Write) -> Result<PathBuf, Box<dyn Error>> {
+    std::fs::create_dir_all(out)?;
 
     // The campaign.
     let nominal = kin::robots::ur5::<f64>();
@@ -50,11 +58,12 @@ fn main() -> Result<(), Box<dyn Error>> {
     let plain = Options { parallel_tolerance: 0.0, ..Options::default() };
     let (fit, hayati_time) = timed(&nominal, &train, &hayati, runs)?;
     let (plain_fit, plain_time) = timed(&nominal, &train, &plain, runs)?;
-    println!("{}", fit.report());
+    writeln!(w, "{}", fit.report())?;
     let test_before = kin_calib::residuals(&nominal, &test);
     let test_after = fit.evaluate(&test);
     let test_plain = plain_fit.evaluate(&test);
-    println!(
+    writeln!(
+        w,
         "test set ({} poses, exact positions of the true arm): nominal rms {:.4} mm, max {:.4} mm; calibrated rms {:.5} mm, max {:.5} mm",
         test.len(),
         test_before.rms * 1e3,
@@ -62,7 +71,8 @@ fn main() -> Result<(), Box<dyn Error>> {
         test_after.rms * 1e3,
         test_after.max * 1e3
     );
-    println!(
+    writeln!(
+        w,
         "fit time, median of {runs}: {:.1} ms with Hayati's twist ({} parameters), {:.1} ms in plain modified DH \
          ({} parameters, test rms {:.5} mm)",
         hayati_time * 1e3,
@@ -77,8 +87,7 @@ fn main() -> Result<(), Box<dyn Error>> {
     std::fs::write(out.join("kin.json"), summary(&fit, &plain_fit, &test, hayati_time, plain_time, runs))?;
     let svg = out.join("errors.svg");
     draw(&svg, &nominal, &fit, &test)?;
-    println!("wrote {} and the campaign's files in {}", svg.display(), out.display());
-    Ok(())
+    Ok(svg)
 }
 
 /// The calibration and the median time of `runs` calibrations.
