@@ -70,7 +70,7 @@ pub fn run(out: &Path, runs: usize, w: &mut impl std::io::Write) -> Result<PathB
         test_before.max * 1e3,
         test_after.rms * 1e3,
         test_after.max * 1e3
-    );
+    )?;
     writeln!(
         w,
         "fit time, median of {runs}: {:.1} ms with Hayati's twist ({} parameters), {:.1} ms in plain modified DH \
@@ -80,7 +80,7 @@ pub fn run(out: &Path, runs: usize, w: &mut impl std::io::Write) -> Result<PathB
         plain_time * 1e3,
         plain_fit.free().len(),
         test_plain.rms * 1e3
-    );
+    )?;
 
     std::fs::write(out.join("ur5-calibrated.toml"), fit.to_robot_file("ur5-calibrated", NAMES).to_toml()?)?;
     std::fs::write(out.join("ur5-calibrated.urdf"), fit.to_urdf())?;
