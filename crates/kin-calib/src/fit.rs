@@ -559,6 +559,9 @@ pub fn calibrate<const N: usize>(
 /// residual degrees of freedom).
 fn statistics(fitted: &Fitted, free: &[usize], rows: usize, dof: usize) -> (f64, Vec<Option<f64>>) {
     let n = free.len();
+    if n == 0 {
+        return (1.0, vec![None; Parameter::count(dof)]);
+    }
     let mut js = fitted.jacobian.clone();
     let norms: Vec<f64> = js.column_iter().map(|c| c.norm()).collect();
     for (c, &s) in norms.iter().enumerate() {

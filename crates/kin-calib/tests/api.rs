@@ -209,3 +209,18 @@ fn robot_file_keeps_the_names() {
     let back: kin_core::Chain<f64, 6> = RobotFile::from_toml(&file.to_toml().unwrap()).unwrap().to_chain().unwrap();
     assert_eq!(&back, fit.chain());
 }
+
+#[test]
+fn everything_masked_returns_the_nominal() {
+    let nominal = kin_robots::puma560::<f64>();
+    let (_, m) = ur5_campaign(20, 0.0, 18);
+    let m: Vec<Measurement<6>> = m.iter().map(|x| Measurement::position(x.q, x.position)).collect();
+    let all: Vec<Parameter> = (0..6)
+        .flat_map(|i| [Parameter::A(i), Parameter::Alpha(i), Parameter::Beta(i), Parameter::D(i), Parameter::Theta(i)])
+        .chain(kin_calib::Axis::ALL.iter().flat_map(|&a| [Parameter::Base(a), Parameter::Tool(a)]))
+        .collect();
+    let fit = calibrate(&nominal, &m, &Options { fixed: all, ..Options::default() }).unwrap();
+    assert!(fit.free().is_empty());
+    assert_eq!(fit.after().rms, fit.before().rms);
+    assert!(fit.report().parameters.is_empty());
+}
