@@ -1,0 +1,313 @@
+//! `Robot.ik`, `Robot.ik_batch` and `kin.IkResult`: kin-ik's run-time solvers ([`SolverConfig`])
+//! with numpy targets; not converging is a result (`success == False`), never an exception.
+
+use kin::core::{DynChain, MAX_DOF};
+use kin::ik::{DynIkError, DynIkSolver, DynSolution, SolverConfig, SolverKind, Target};
+use kin::nalgebra::{Isometry3, IsometryMatrix3, Point3, UnitQuaternion};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::PyTuple;
+use rayon::prelude::*;
+
+use crate::convert::{first_non_finite, float_array, isometry_from_rows, view2, write_matrix, wrong_shape};
+use crate::errors::{from_ik, ik_error};
+use crate::robot::joint_values;
+
+/// The outcome of one IK call: the configuration reached and how close it came.
+#[pyclass(module = "kin", name = "IkResult", frozen)]
+#[derive(Debug)]
+pub struct IkResult {
+    q: Py<PyArray1<f64>>,
+    pose: Py<PyArray2<f64>>,
+    success: bool,
+    position_error: f64,
+    orientation_error: f64,
+    iterations: usize,
+    restarts: usize,
+}
+
+#[pymethods]
+impl IkResult {
+    /// The joint configuration, shape `(dof,)`: the solution, or the best configuration found.
+    #[getter]
+    fn q(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
+        self.q.clone_ref(py)
+    }
+
+    /// The tool pose at `q`, shape `(4, 4)`.
+    #[getter]
+    fn pose(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
+        self.pose.clone_ref(py)
+    }
+
+    /// Whether both errors are within their tolerances.
+    #[getter]
+    fn success(&self) -> bool {
+        self.success
+    }
+
+    /// The distance from the tool position at `q` to the target, metres.
+    #[getter]
+    fn position_error(&self) -> f64 {
+        self.position_error
+    }
+
+    /// The rotation angle from the tool orientation at `q` to the target's, radians (0 for a
+    /// position target).
+    #[getter]
+    fn orientation_error(&self) -> f64 {
+        self.orientation_error
+    }
+
+    /// The iterations of every attempt, summed (0 when the target is beyond the robot's reach).
+    #[getter]
+    fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    /// The random restarts used (0: the first attempt, from `q0`, decided).
+    #[getter]
+    fn restarts(&self) -> usize {
+        self.restarts
+    }
+
+    fn __bool__(&self) -> bool {
+        self.success
+    }
+
+    fn __repr__(&self, py: Python<'_>) -> String {
+        let q: Vec<String> = self.q.bind(py).to_vec().unwrap_or_default().iter().map(|x| format!("{x:.6}")).collect();
+        format!(
+            "IkResult(success={}, q=[{}], position_error={:.3e}, orientation_error={:.3e}, iterations={}, restarts={})",
+            if self.success { "True" } else { "False" },
+            q.join(", "),
+            self.position_error,
+            self.orientation_error,
+            self.iterations,
+            self.restarts
+        )
+    }
+}
+
+/// A solve's figures, before they become Python objects (so a batch can fill them without the GIL).
+#[derive(Debug, Clone, Copy)]
+struct Outcome {
+    q: [f64; MAX_DOF],
+    pose: IsometryMatrix3<f64>,
+    success: bool,
+    position_error: f64,
+    orientation_error: f64,
+    iterations: usize,
+    restarts: usize,
+}
+
+impl Outcome {
+    fn of(success: bool, s: &DynSolution<f64>) -> Outcome {
+        let mut q = [0.0; MAX_DOF];
+        q[..s.q().len()].copy_from_slice(s.q());
+        Outcome {
+            q,
+            pose: s.pose,
+            success,
+            position_error: s.position_error,
+            orientation_error: s.orientation_error,
+            iterations: s.total_iterations,
+            restarts: s.restarts,
+        }
+    }
+}
+
+/// The solver configuration of the keyword arguments, checked.
+pub fn config(
+    solver: &str,
+    restarts: usize,
+    position_tolerance: f64,
+    orientation_tolerance: f64,
+    max_iterations: usize,
+    seed: u64,
+) -> PyResult<SolverConfig> {
+    let kind: SolverKind = solver.parse().map_err(|e: kin::ik::UnknownSolver| ik_error(e.to_string()))?;
+    for (name, value) in [("position_tolerance", position_tolerance), ("orientation_tolerance", orientation_tolerance)] {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(ik_error(format!("{name}: expected a finite, non-negative number, got {value}")));
+        }
+    }
+    if max_iterations == 0 {
+        return Err(ik_error("max_iterations: expected at least 1, got 0"));
+    }
+    let mut config = SolverConfig::new(kind, restarts);
+    config.seed = seed;
+    config.settings.position_tolerance = position_tolerance;
+    config.settings.orientation_tolerance = orientation_tolerance;
+    config.settings.max_iterations = max_iterations;
+    Ok(config)
+}
+
+/// One target from its values: 16 (a pose, row-major) or 3 (a position).
+fn target_of(values: &[f64], what: &str) -> PyResult<Target<f64>> {
+    if values.len() == 3 {
+        if let Some(at) = first_non_finite(values, &[3]) {
+            return Err(ik_error(format!("{what}: entry {at} is not finite")));
+        }
+        return Ok(Target::Position(Point3::new(values[0], values[1], values[2])));
+    }
+    let m = isometry_from_rows(values, what).map_err(ik_error)?;
+    Ok(Target::Pose(Isometry3::from_parts(m.translation, UnitQuaternion::from_rotation_matrix(&m.rotation))))
+}
+
+/// Solves, turning `NotConverged` and `Unreachable` into unsuccessful outcomes.
+fn solve(
+    chain: &DynChain<f64>,
+    solver: &dyn DynIkSolver<f64>,
+    target: &Target<f64>,
+    seed: &[f64],
+) -> Result<Outcome, DynIkError<f64>> {
+    match solver.solve_dyn(chain, target, seed) {
+        Ok(sol) => Ok(Outcome::of(true, &sol)),
+        Err(DynIkError::NotConverged { best }) => Ok(Outcome::of(false, &best)),
+        Err(DynIkError::Unreachable { .. }) => {
+            // Nothing was iterated: the seed is the best there is, with its own errors.
+            let pose = chain.fk_matrix(seed).map_err(DynIkError::Length)?;
+            let e = target.error(&pose).component_mul(&target.weights());
+            let mut q = [0.0; MAX_DOF];
+            q[..seed.len()].copy_from_slice(seed);
+            Ok(Outcome {
+                q,
+                pose,
+                success: false,
+                position_error: e.fixed_rows::<3>(0).norm(),
+                orientation_error: e.fixed_rows::<3>(3).norm(),
+                iterations: 0,
+                restarts: 0,
+            })
+        }
+        Err(other) => Err(other),
+    }
+}
+
+fn result(py: Python<'_>, dof: usize, o: &Outcome) -> PyResult<IkResult> {
+    let mut pose = [0.0; 16];
+    write_matrix(&o.pose, &mut pose);
+    Ok(IkResult {
+        q: PyArray1::from_slice(py, &o.q[..dof]).unbind(),
+        pose: PyArray2::from_array(py, &view2(&pose, 4, 4)?).unbind(),
+        success: o.success,
+        position_error: o.position_error,
+        orientation_error: o.orientation_error,
+        iterations: o.iterations,
+        restarts: o.restarts,
+    })
+}
+
+/// `Robot.ik`.
+pub fn solve_one(
+    py: Python<'_>,
+    robot: &kin::Robot,
+    target: &Bound<'_, PyAny>,
+    q0: Option<&Bound<'_, PyAny>>,
+    config: &SolverConfig,
+) -> PyResult<IkResult> {
+    let chain = robot.chain();
+    let dof = chain.dof();
+    let expected = "(4, 4) (a pose) or (3,) (a position)";
+    let t = float_array(target, "target", expected, ik_error_string)?;
+    if !matches!(t.shape(), [4, 4] | [3]) {
+        return Err(ik_error(wrong_shape("target", expected, t.shape())));
+    }
+    let target = target_of(t.as_slice().map_err(|e| ik_error(e.to_string()))?, "target")?;
+    let seed = match q0 {
+        None => chain.limit_centres(),
+        Some(q0) => {
+            let q0 = joint_values(chain, q0, "q0", ik_error_string)?;
+            if q0.batch.is_some() {
+                return Err(ik_error(wrong_shape("q0", &format!("({dof},)"), q0.array.shape())));
+            }
+            q0.values().to_vec()
+        }
+    };
+    let solver = config.build::<f64>();
+    let outcome = solve(chain, solver.as_ref(), &target, &seed).map_err(|e| from_ik(&e))?;
+    result(py, dof, &outcome)
+}
+
+fn ik_error_string(message: String) -> PyErr {
+    ik_error(message)
+}
+
+/// `Robot.ik_batch`: `(q, success)` of shapes `(m, dof)` and `(m,)`.
+pub fn solve_batch<'py>(
+    py: Python<'py>,
+    robot: &kin::Robot,
+    targets: &Bound<'py, PyAny>,
+    q0: Option<&Bound<'py, PyAny>>,
+    config: &SolverConfig,
+    threads: Option<usize>,
+) -> PyResult<Bound<'py, PyTuple>> {
+    let chain = robot.chain();
+    let dof = chain.dof();
+    let expected = "(m, 4, 4) (poses) or (m, 3) (positions)";
+    let t = float_array(targets, "targets", expected, ik_error_string)?;
+    let (m, width) = match *t.shape() {
+        [m, 4, 4] => (m, 16),
+        [m, 3] => (m, 3),
+        _ => return Err(ik_error(wrong_shape("targets", expected, t.shape()))),
+    };
+    let values = t.as_slice().map_err(|e| ik_error(e.to_string()))?;
+    let goals: Vec<Target<f64>> = values
+        .chunks_exact(width)
+        .enumerate()
+        .map(|(i, v)| target_of(v, &format!("targets[{i}]")))
+        .collect::<PyResult<_>>()?;
+    let centres = chain.limit_centres();
+    let seeds = match q0 {
+        None => None,
+        Some(q0) => Some(joint_values(chain, q0, "q0", ik_error_string)?),
+    };
+    let seed_values: &[f64] = match &seeds {
+        None => &centres,
+        Some(s) => match s.batch {
+            None => s.values(),
+            Some(rows) if rows == m => s.values(),
+            Some(_) => {
+                return Err(ik_error(wrong_shape("q0", &format!("({dof},) or ({m}, {dof})"), s.array.shape())));
+            }
+        },
+    };
+    let per_row = seed_values.len() > dof;
+    let seed_of = |i: usize| if per_row { &seed_values[i * dof..(i + 1) * dof] } else { seed_values };
+    if threads == Some(0) {
+        return Err(ik_error("threads: expected at least 1 (or None for every core), got 0"));
+    }
+    let solver = config.build::<f64>();
+    let solver = solver.as_ref();
+    let mut q = vec![0.0; m * dof];
+    let mut success = vec![false; m];
+    let run = |(i, (q, ok)): (usize, (&mut [f64], &mut bool))| -> Result<(), (usize, DynIkError<f64>)> {
+        let o = solve(chain, solver, &goals[i], seed_of(i)).map_err(|e| (i, e))?;
+        q.copy_from_slice(&o.q[..dof]);
+        *ok = o.success;
+        Ok(())
+    };
+    let pool = match threads {
+        Some(n) if n > 1 => Some(
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .map_err(|e| ik_error(format!("threads: could not start a pool of {n} threads ({e})")))?,
+        ),
+        _ => None,
+    };
+    let outcome = py.detach(|| match (threads, &pool) {
+        (Some(1), _) => q.chunks_exact_mut(dof).zip(success.iter_mut()).enumerate().try_for_each(run),
+        (_, Some(pool)) => {
+            pool.install(|| q.par_chunks_exact_mut(dof).zip(success.par_iter_mut()).enumerate().try_for_each(run))
+        }
+        _ => q.par_chunks_exact_mut(dof).zip(success.par_iter_mut()).enumerate().try_for_each(run),
+    });
+    if let Err((i, e)) = outcome {
+        return Err(ik_error(format!("targets[{i}]: {e}")));
+    }
+    let q = PyArray1::from_vec(py, q).reshape([m, dof])?;
+    let success = PyArray1::from_vec(py, success);
+    PyTuple::new(py, [q.into_any(), success.into_any()])
+}

@@ -1,0 +1,453 @@
+//! `kin.Robot`: a [`kin::Robot`] with numpy in and out.
+
+use std::path::PathBuf;
+
+use kin::core::robot_file::RobotFile;
+use kin::core::{DynChain, Joint, JointKind, Limits, MAX_DOF};
+use kin::nalgebra::{Dyn, Isometry3, IsometryMatrix3, MatrixViewMut, UnitQuaternion};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArray4, PyArrayMethods, PyUntypedArrayMethods};
+use pyo3::prelude::*;
+use pyo3::types::{PyString, PyTuple};
+
+use crate::convert::{first_non_finite, float_array, isometry_from_rows, view2, write_matrix, wrong_shape};
+use crate::errors::{self, from_core, from_file, from_load, from_urdf, kin_error};
+use crate::ik;
+
+/// Read-only chain data and kinematics; see the package docstring and `kin/__init__.pyi`.
+#[pyclass(module = "kin", name = "Robot", frozen, eq)]
+#[derive(Debug, Clone, PartialEq)]
+pub struct Robot {
+    pub(crate) inner: kin::Robot,
+}
+
+/// Joint values checked against the chain: `(values, m)` with `m = None` for one configuration of
+/// shape `(dof,)` and `Some(m)` for a batch of shape `(m, dof)`; every value finite.
+pub(crate) struct JointValues<'py> {
+    pub array: numpy::PyReadonlyArrayDyn<'py, f64>,
+    pub batch: Option<usize>,
+}
+
+impl JointValues<'_> {
+    pub fn values(&self) -> &[f64] {
+        // `float_array` returns C-contiguous arrays only.
+        self.array.as_slice().unwrap_or(&[])
+    }
+}
+
+pub(crate) fn joint_values<'py>(
+    chain: &DynChain<f64>,
+    q: &Bound<'py, PyAny>,
+    what: &str,
+    err: fn(String) -> PyErr,
+) -> PyResult<JointValues<'py>> {
+    let dof = chain.dof();
+    let expected = format!("({dof},) or (m, {dof})");
+    let array = float_array(q, what, &expected, err)?;
+    let shape = array.shape();
+    let batch = match *shape {
+        [n] if n == dof => None,
+        [m, n] if n == dof => Some(m),
+        _ => return Err(err(wrong_shape(what, &expected, shape))),
+    };
+    let values = array.as_slice().map_err(|e| err(format!("{what}: {e}")))?;
+    if let Some(at) = first_non_finite(values, shape) {
+        return Err(err(format!("{what}: entry {at} is not finite")));
+    }
+    Ok(JointValues { array, batch })
+}
+
+fn kin_error_string(message: String) -> PyErr {
+    kin_error(message)
+}
+
+/// An isometry with a unit quaternion (as the chain stores its base and tool).
+fn to_isometry(m: &IsometryMatrix3<f64>) -> Isometry3<f64> {
+    Isometry3::from_parts(m.translation, UnitQuaternion::from_rotation_matrix(&m.rotation))
+}
+
+/// A 4x4 transform argument (`base`, `tool`), checked.
+fn transform_arg(obj: &Bound<'_, PyAny>, what: &str) -> PyResult<Isometry3<f64>> {
+    let array = float_array(obj, what, "(4, 4)", kin_error_string)?;
+    if array.shape() != [4, 4] {
+        return Err(kin_error(wrong_shape(what, "(4, 4)", array.shape())));
+    }
+    let values = array.as_slice().map_err(|e| kin_error(format!("{what}: {e}")))?;
+    isometry_from_rows(values, what).map(|m| to_isometry(&m)).map_err(kin_error)
+}
+
+fn matrix_array<'py>(py: Python<'py>, iso: &IsometryMatrix3<f64>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let mut buf = [0.0; 16];
+    write_matrix(iso, &mut buf);
+    Ok(PyArray2::from_array(py, &view2(&buf, 4, 4)?))
+}
+
+fn to_matrix(iso: &Isometry3<f64>) -> IsometryMatrix3<f64> {
+    IsometryMatrix3::from_parts(iso.translation, iso.rotation.to_rotation_matrix())
+}
+
+/// The joint kinds of `from_dh`: `None` (all revolute), a string of `R`/`P`, or a sequence of
+/// `"R"`/`"P"`/`"revolute"`/`"prismatic"`.
+fn kinds_arg(kinds: Option<&Bound<'_, PyAny>>, n: usize) -> PyResult<Vec<JointKind>> {
+    let Some(kinds) = kinds else {
+        return Ok(vec![JointKind::Revolute; n]);
+    };
+    let names: Vec<String> = if let Ok(s) = kinds.cast::<PyString>() {
+        s.extract::<String>()?.chars().map(String::from).collect()
+    } else {
+        kinds
+            .try_iter()
+            .and_then(|it| it.map(|k| k.and_then(|k| k.extract::<String>())).collect::<PyResult<Vec<_>>>())
+            .map_err(|_| kin_error("kinds: expected a string of R and P, or a sequence of \"R\"/\"P\""))?
+    };
+    if names.len() != n {
+        return Err(kin_error(format!("kinds: expected {n} joint kinds (one per row), found {}", names.len())));
+    }
+    names
+        .iter()
+        .enumerate()
+        .map(|(i, k)| match k.to_ascii_lowercase().as_str() {
+            "r" | "revolute" => Ok(JointKind::Revolute),
+            "p" | "prismatic" => Ok(JointKind::Prismatic),
+            _ => Err(kin_error(format!("kinds[{i}]: expected \"R\" (revolute) or \"P\" (prismatic), got {k:?}"))),
+        })
+        .collect()
+}
+
+#[pymethods]
+impl Robot {
+    /// A built-in robot by name: "excavator", "panda", "ur5", "puma560" or "stanford".
+    #[staticmethod]
+    fn builtin(name: &str) -> PyResult<Robot> {
+        kin::Robot::builtin(name).map(|inner| Robot { inner }).map_err(from_load)
+    }
+
+    /// The robot of a URDF file, from link `base` to link `tip`.
+    #[staticmethod]
+    #[pyo3(signature = (path, base = None, tip = None))]
+    fn from_urdf(path: PathBuf, base: Option<&str>, tip: Option<&str>) -> PyResult<Robot> {
+        let name = path.display().to_string();
+        let xml = std::fs::read_to_string(&path).map_err(|e| errors::UrdfError::new_err(format!("{name}: {e}")))?;
+        kin::Robot::from_urdf_str(&xml, base, tip).map(|inner| Robot { inner }).map_err(|e| from_urdf(&name, e))
+    }
+
+    /// The robot of a URDF document given as a string.
+    #[staticmethod]
+    #[pyo3(signature = (xml, base = None, tip = None))]
+    fn from_urdf_string(xml: &str, base: Option<&str>, tip: Option<&str>) -> PyResult<Robot> {
+        kin::Robot::from_urdf_str(xml, base, tip).map(|inner| Robot { inner }).map_err(|e| from_urdf("<string>", e))
+    }
+
+    /// The robot of a robot file: JSON for a `.json` name, TOML otherwise.
+    #[staticmethod]
+    fn from_file(path: PathBuf) -> PyResult<Robot> {
+        let name = path.display().to_string();
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| errors::RobotFileError::new_err(format!("{name}: {e}")))?;
+        let json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+        robot_file(&name, &text, json)
+    }
+
+    /// The robot of a robot file's TOML text.
+    #[staticmethod]
+    fn from_toml_string(text: &str) -> PyResult<Robot> {
+        robot_file("<string>", text, false)
+    }
+
+    /// The robot of a robot file's JSON text.
+    #[staticmethod]
+    fn from_json_string(text: &str) -> PyResult<Robot> {
+        robot_file("<string>", text, true)
+    }
+
+    /// A robot from modified-DH rows `(a_{i-1}, alpha_{i-1}, d_i, theta_i)`.
+    #[staticmethod]
+    #[pyo3(signature = (rows, kinds = None, limits = None, base = None, tool = None, name = "robot", joint_names = None))]
+    fn from_dh(
+        rows: &Bound<'_, PyAny>,
+        kinds: Option<&Bound<'_, PyAny>>,
+        limits: Option<&Bound<'_, PyAny>>,
+        base: Option<&Bound<'_, PyAny>>,
+        tool: Option<&Bound<'_, PyAny>>,
+        name: &str,
+        joint_names: Option<Vec<String>>,
+    ) -> PyResult<Robot> {
+        let rows = float_array(rows, "rows", "(n, 4)", kin_error_string)?;
+        let n = match *rows.shape() {
+            [n, 4] if (1..=MAX_DOF).contains(&n) => n,
+            [n, 4] => return Err(kin_error(format!("rows: {n} joints: a robot has 1 to {MAX_DOF} joints"))),
+            _ => return Err(kin_error(wrong_shape("rows", "(n, 4) with columns (a, alpha, d, theta)", rows.shape()))),
+        };
+        let dh = rows.as_slice().map_err(|e| kin_error(format!("rows: {e}")))?;
+        let kinds = kinds_arg(kinds, n)?;
+        let limits = match limits {
+            None => None,
+            Some(l) => {
+                let l = float_array(l, "limits", &format!("({n}, 2)"), kin_error_string)?;
+                if l.shape() != [n, 2] {
+                    return Err(kin_error(wrong_shape("limits", &format!("({n}, 2)"), l.shape())));
+                }
+                Some(l.as_slice().map_err(|e| kin_error(format!("limits: {e}")))?.to_vec())
+            }
+        };
+        let mut joints = Vec::with_capacity(n);
+        for (i, kind) in kinds.iter().enumerate() {
+            let [a, alpha, d, theta] = [dh[4 * i], dh[4 * i + 1], dh[4 * i + 2], dh[4 * i + 3]];
+            let joint = match kind {
+                JointKind::Revolute => Joint::revolute(a, alpha, d, theta),
+                JointKind::Prismatic => Joint::prismatic(a, alpha, theta, d),
+            };
+            let joint = match &limits {
+                Some(l) if l[2 * i] == f64::NEG_INFINITY && l[2 * i + 1] == f64::INFINITY => joint,
+                Some(l) => joint.with_limits(l[2 * i], l[2 * i + 1]),
+                None => joint,
+            };
+            joints.push(joint);
+        }
+        let mut chain = DynChain::new(&joints).map_err(from_core)?;
+        if let Some(base) = base {
+            chain = chain.try_with_base(transform_arg(base, "base")?).map_err(from_core)?;
+        }
+        if let Some(tool) = tool {
+            chain = chain.try_with_tool(transform_arg(tool, "tool")?).map_err(from_core)?;
+        }
+        let names = joint_names.unwrap_or_else(|| (1..=n).map(|i| format!("joint{i}")).collect());
+        kin::Robot::new(name, names, chain).map(|inner| Robot { inner }).map_err(from_core)
+    }
+
+    /// The robot's name.
+    #[getter]
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    /// The number of joints.
+    #[getter]
+    fn dof(&self) -> usize {
+        self.inner.chain().dof()
+    }
+
+    /// One name per joint, in chain order.
+    #[getter]
+    fn joint_names(&self) -> Vec<String> {
+        self.inner.joint_names().to_vec()
+    }
+
+    /// The joint kinds as a string of `R` (revolute) and `P` (prismatic).
+    #[getter]
+    fn kinds(&self) -> String {
+        let kind = |j: &Joint<f64>| if j.kind() == JointKind::Revolute { 'R' } else { 'P' };
+        self.inner.chain().joints().iter().map(kind).collect()
+    }
+
+    /// The joint limits, shape `(dof, 2)`: `(lower, upper)`, `(-inf, inf)` for a continuous joint.
+    #[getter]
+    fn limits<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let values: Vec<f64> = self
+            .inner
+            .chain()
+            .joints()
+            .iter()
+            .flat_map(|j| match j.limits() {
+                Limits::Bounded { lower, upper } => [lower, upper],
+                Limits::Continuous => [f64::NEG_INFINITY, f64::INFINITY],
+            })
+            .collect();
+        Ok(PyArray2::from_array(py, &view2(&values, self.dof(), 2)?))
+    }
+
+    /// The modified-DH table, shape `(dof, 4)`: `(a_{i-1}, alpha_{i-1}, d_i, theta_i)` per joint.
+    #[getter]
+    fn dh<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let values: Vec<f64> =
+            self.inner.chain().joints().iter().flat_map(|j| [j.a(), j.alpha(), j.d(), j.theta()]).collect();
+        Ok(PyArray2::from_array(py, &view2(&values, self.dof(), 4)?))
+    }
+
+    /// The base transform (frame {0} in the world), shape `(4, 4)`.
+    #[getter]
+    fn base<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        matrix_array(py, &to_matrix(self.inner.chain().base()))
+    }
+
+    /// The tool transform (the tool in the last link's frame), shape `(4, 4)`.
+    #[getter]
+    fn tool<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        matrix_array(py, &to_matrix(self.inner.chain().tool()))
+    }
+
+    /// The middle of every joint's range (0 for a continuous joint), shape `(dof,)`.
+    fn limit_centres<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, self.inner.chain().limit_centres())
+    }
+
+    /// Whether `q` (shape `(dof,)`) is within every joint's limits.
+    fn within_limits(&self, q: &Bound<'_, PyAny>) -> PyResult<bool> {
+        let q = joint_values(self.inner.chain(), q, "q", kin_error_string)?;
+        if q.batch.is_some() {
+            return Err(kin_error(wrong_shape("q", &format!("({},)", self.dof()), q.array.shape())));
+        }
+        self.inner.chain().within_limits(q.values()).map_err(from_core)
+    }
+
+    /// The tool pose: `(4, 4)` for `q` of shape `(dof,)`, `(m, 4, 4)` for `(m, dof)`.
+    fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let chain = self.inner.chain();
+        let q = joint_values(chain, q, "q", kin_error_string)?;
+        let values = q.values();
+        match q.batch {
+            None => Ok(matrix_array(py, &chain.fk_matrix(values).map_err(from_core)?)?.into_any()),
+            Some(m) => {
+                let out = PyArray3::<f64>::zeros(py, [m, 4, 4], false);
+                {
+                    let mut write = out.readwrite();
+                    let slots = write.as_slice_mut().map_err(|e| kin_error(e.to_string()))?;
+                    let dof = chain.dof();
+                    py.detach(|| {
+                        for (slot, q) in slots.chunks_exact_mut(16).zip(values.chunks_exact(dof)) {
+                            write_matrix(&chain.fk_matrix(q).map_err(from_core)?, slot);
+                        }
+                        Ok::<(), PyErr>(())
+                    })?;
+                }
+                Ok(out.into_any())
+            }
+        }
+    }
+
+    /// Every link frame in the world (the tool not applied): `(dof, 4, 4)`, or `(m, dof, 4, 4)`.
+    fn link_frames<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let chain = self.inner.chain();
+        let q = joint_values(chain, q, "q", kin_error_string)?;
+        let dof = chain.dof();
+        let values = q.values();
+        let m = q.batch.unwrap_or(1);
+        let out = PyArray4::<f64>::zeros(py, [m, dof, 4, 4], false);
+        {
+            let mut write = out.readwrite();
+            let slots = write.as_slice_mut().map_err(|e| kin_error(e.to_string()))?;
+            py.detach(|| {
+                let mut frames = [IsometryMatrix3::identity(); MAX_DOF];
+                for (slot, q) in slots.chunks_exact_mut(16 * dof).zip(values.chunks_exact(dof)) {
+                    chain.link_frames_into(q, &mut frames[..dof]).map_err(from_core)?;
+                    for (s, f) in slot.chunks_exact_mut(16).zip(&frames[..dof]) {
+                        write_matrix(f, s);
+                    }
+                }
+                Ok::<(), PyErr>(())
+            })?;
+        }
+        match q.batch {
+            None => Ok(out.reshape([dof, 4, 4])?.into_any()),
+            Some(_) => Ok(out.into_any()),
+        }
+    }
+
+    /// The world-frame geometric Jacobian of the tool origin, rows `(vx, vy, vz, wx, wy, wz)`:
+    /// `(6, dof)`, or `(m, 6, dof)`.
+    fn jacobian<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+        let chain = self.inner.chain();
+        let q = joint_values(chain, q, "q", kin_error_string)?;
+        let dof = chain.dof();
+        let values = q.values();
+        let fill = |slot: &mut [f64], q: &[f64]| -> PyResult<()> {
+            let mut view = MatrixViewMut::from_slice_with_strides_generic(slot, Dyn(6), Dyn(dof), Dyn(dof), Dyn(1));
+            chain.jacobian_into(q, &mut view).map_err(from_core)
+        };
+        match q.batch {
+            None => {
+                let mut buf = [0.0; 6 * MAX_DOF];
+                fill(&mut buf[..6 * dof], values)?;
+                Ok(PyArray2::from_array(py, &view2(&buf[..6 * dof], 6, dof)?).into_any())
+            }
+            Some(m) => {
+                let out = PyArray3::<f64>::zeros(py, [m, 6, dof], false);
+                {
+                    let mut write = out.readwrite();
+                    let slots = write.as_slice_mut().map_err(|e| kin_error(e.to_string()))?;
+                    py.detach(|| {
+                        for (slot, q) in slots.chunks_exact_mut(6 * dof).zip(values.chunks_exact(dof)) {
+                            fill(slot, q)?;
+                        }
+                        Ok::<(), PyErr>(())
+                    })?;
+                }
+                Ok(out.into_any())
+            }
+        }
+    }
+
+    /// Inverse kinematics for one target; see `kin/__init__.pyi`.
+    #[pyo3(signature = (target, q0 = None, solver = "dls", restarts = 100, position_tolerance = 1e-6,
+        orientation_tolerance = 1e-6, max_iterations = 100, seed = 0))]
+    #[allow(clippy::too_many_arguments)]
+    fn ik(
+        &self,
+        py: Python<'_>,
+        target: &Bound<'_, PyAny>,
+        q0: Option<&Bound<'_, PyAny>>,
+        solver: &str,
+        restarts: usize,
+        position_tolerance: f64,
+        orientation_tolerance: f64,
+        max_iterations: usize,
+        seed: u64,
+    ) -> PyResult<ik::IkResult> {
+        let config = ik::config(solver, restarts, position_tolerance, orientation_tolerance, max_iterations, seed)?;
+        ik::solve_one(py, &self.inner, target, q0, &config)
+    }
+
+    /// Inverse kinematics for many targets on a rayon pool; see `kin/__init__.pyi`.
+    #[pyo3(signature = (targets, q0 = None, solver = "dls", restarts = 100, position_tolerance = 1e-6,
+        orientation_tolerance = 1e-6, max_iterations = 100, seed = 0, threads = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn ik_batch<'py>(
+        &self,
+        py: Python<'py>,
+        targets: &Bound<'py, PyAny>,
+        q0: Option<&Bound<'py, PyAny>>,
+        solver: &str,
+        restarts: usize,
+        position_tolerance: f64,
+        orientation_tolerance: f64,
+        max_iterations: usize,
+        seed: u64,
+        threads: Option<usize>,
+    ) -> PyResult<Bound<'py, PyTuple>> {
+        let config = ik::config(solver, restarts, position_tolerance, orientation_tolerance, max_iterations, seed)?;
+        ik::solve_batch(py, &self.inner, targets, q0, &config, threads)
+    }
+
+    /// The robot as a URDF document.
+    fn to_urdf(&self) -> String {
+        self.inner.to_urdf()
+    }
+
+    /// The robot as a robot file (TOML).
+    fn to_toml(&self) -> PyResult<String> {
+        self.inner.to_robot_file().to_toml().map_err(|e| from_file(self.inner.name(), e))
+    }
+
+    /// The robot as a robot file (JSON); `Robot.from_json_string` reads it back exactly.
+    fn to_json(&self) -> PyResult<String> {
+        self.inner.to_robot_file().to_json().map_err(|e| from_file(self.inner.name(), e))
+    }
+
+    /// The DH table, limits, base and tool.
+    fn __repr__(&self) -> String {
+        self.inner.to_string()
+    }
+
+    /// Pickles through the robot file's JSON, which round-trips exactly.
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyTuple>> {
+        let py = slf.py();
+        let json = slf.get().to_json()?;
+        let from_json = slf.get_type().getattr("from_json_string")?;
+        PyTuple::new(py, [from_json, PyTuple::new(py, [json])?.into_any()])
+    }
+}
+
+fn robot_file(name: &str, text: &str, json: bool) -> PyResult<Robot> {
+    let file =
+        if json { RobotFile::from_json(text) } else { RobotFile::from_toml(text) }.map_err(|e| from_file(name, e))?;
+    kin::Robot::from_robot_file(&file).map(|inner| Robot { inner }).map_err(|e| from_file(name, e))
+}

@@ -1,0 +1,40 @@
+"""kin: robot-arm kinematics from numpy, over kin's Rust core.
+
+Modified (Craig) DH chains of 1 to 12 joints: forward kinematics, link frames, world-frame geometric
+Jacobians and inverse kinematics, one configuration or a batch (first axis) at a time.
+
+Conventions: radians and metres; 4x4 homogeneous transforms, row-major as numpy prints them; Jacobian
+rows (vx, vy, vz, wx, wy, wz) in the world (base) frame, one column per joint.
+
+>>> import kin, numpy as np
+>>> panda = kin.robots.panda()
+>>> pose = panda.fk(np.zeros(7))                  # (4, 4)
+>>> sol = panda.ik(pose, q0=panda.limit_centres())
+>>> bool(sol.success) and sol.position_error <= 1e-6
+True
+
+Errors are ``kin.KinError`` (a ``ValueError``) or one of its subclasses ``UrdfError``,
+``RobotFileError`` and ``IkInputError``; the message names what is wrong and the shape expected.
+"""
+
+from . import robots
+from ._kin import (
+    MAX_DOF,
+    IkInputError,
+    IkResult,
+    KinError,
+    Robot,
+    RobotFileError,
+    UrdfError,
+)
+
+__all__ = [
+    "MAX_DOF",
+    "IkInputError",
+    "IkResult",
+    "KinError",
+    "Robot",
+    "RobotFileError",
+    "UrdfError",
+    "robots",
+]
