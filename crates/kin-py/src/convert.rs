@@ -8,13 +8,13 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
 
-/// `numpy.asarray` and `numpy.ascontiguousarray`, looked up once.
-static NUMPY: PyOnceLock<(Py<PyAny>, Py<PyAny>, Py<PyAny>)> = PyOnceLock::new();
+/// `numpy.asarray` and `numpy.float64`, looked up once.
+static NUMPY: PyOnceLock<(Py<PyAny>, Py<PyAny>)> = PyOnceLock::new();
 
-fn numpy_functions(py: Python<'_>) -> PyResult<&(Py<PyAny>, Py<PyAny>, Py<PyAny>)> {
+fn numpy_functions(py: Python<'_>) -> PyResult<&(Py<PyAny>, Py<PyAny>)> {
     NUMPY.get_or_try_init(py, || {
         let np = py.import("numpy")?;
-        Ok((np.getattr("asarray")?.unbind(), np.getattr("ascontiguousarray")?.unbind(), np.getattr("float64")?.unbind()))
+        Ok((np.getattr("asarray")?.unbind(), np.getattr("float64")?.unbind()))
     })
 }
 
@@ -34,7 +34,7 @@ pub fn float_array<'py>(
         return a.try_readonly().map_err(|e| err(format!("{what}: {e}")));
     }
     let py = obj.py();
-    let (asarray, ascontiguous, float64) = numpy_functions(py)?;
+    let (asarray, float64) = numpy_functions(py)?;
     let arr = asarray
         .bind(py)
         .call1((obj,))
@@ -51,7 +51,8 @@ pub fn float_array<'py>(
     }
     let kwargs = PyDict::new(py);
     kwargs.set_item("dtype", float64.bind(py))?;
-    let converted = ascontiguous.bind(py).call((arr,), Some(&kwargs))?;
+    kwargs.set_item("order", "C")?;
+    let converted = asarray.bind(py).call((arr,), Some(&kwargs))?;
     let typed = converted
         .cast_into::<PyArrayDyn<f64>>()
         .map_err(|_| err(format!("{what}: expected a float array of shape {expected}")))?;

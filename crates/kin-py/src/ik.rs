@@ -288,22 +288,26 @@ pub fn solve_batch<'py>(
         *ok = o.success;
         Ok(())
     };
-    let pool = match threads {
-        Some(n) if n > 1 => Some(
+    // A pool of its own for each call (never rayon's global pool), so that no worker threads outlive
+    // the call: a process forked afterwards (multiprocessing's "fork") inherits no pool it cannot use.
+    let threads = threads.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get())).min(m.max(1));
+    let pool = if threads > 1 {
+        Some(
             rayon::ThreadPoolBuilder::new()
-                .num_threads(n)
+                .num_threads(threads)
                 .build()
-                .map_err(|e| ik_error(format!("threads: could not start a pool of {n} threads ({e})")))?,
-        ),
-        _ => None,
+                .map_err(|e| ik_error(format!("threads: could not start a pool of {threads} threads ({e})")))?,
+        )
+    } else {
+        None
     };
-    let outcome = py.detach(|| match (threads, &pool) {
-        (Some(1), _) => q.chunks_exact_mut(dof).zip(success.iter_mut()).enumerate().try_for_each(run),
-        (_, Some(pool)) => {
+    let outcome = py.detach(|| match &pool {
+        None => q.chunks_exact_mut(dof).zip(success.iter_mut()).enumerate().try_for_each(run),
+        Some(pool) => {
             pool.install(|| q.par_chunks_exact_mut(dof).zip(success.par_iter_mut()).enumerate().try_for_each(run))
         }
-        _ => q.par_chunks_exact_mut(dof).zip(success.par_iter_mut()).enumerate().try_for_each(run),
     });
+    drop(pool);
     if let Err((i, e)) = outcome {
         return Err(ik_error(format!("targets[{i}]: {e}")));
     }
