@@ -1,0 +1,14 @@
+"""The native module behind ``kin`` (PyO3); use the names ``kin`` re-exports."""
+
+from . import (
+    MAX_DOF as MAX_DOF,
+    IkInputError as IkInputError,
+    IkResult as IkResult,
+    KinError as KinError,
+    Robot as Robot,
+    RobotFileError as RobotFileError,
+    UrdfError as UrdfError,
+)
+
+#: The built-in robots' names.
+ROBOT_NAMES: list[str]
