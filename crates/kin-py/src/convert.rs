@@ -3,7 +3,9 @@
 
 use kin::nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3};
 use numpy::ndarray::ArrayView2;
-use numpy::{PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods};
+use numpy::{
+    PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
@@ -35,13 +37,11 @@ pub fn float_array<'py>(
     }
     let py = obj.py();
     let (asarray, float64) = numpy_functions(py)?;
-    let arr = asarray
-        .bind(py)
-        .call1((obj,))
-        .map_err(|e| err(format!("{what}: expected a float array of shape {expected}, got an object numpy cannot read ({e})")))?;
-    let untyped = arr
-        .cast::<PyUntypedArray>()
-        .map_err(|_| err(format!("{what}: expected a float array of shape {expected}")))?;
+    let arr = asarray.bind(py).call1((obj,)).map_err(|e| {
+        err(format!("{what}: expected a float array of shape {expected}, got an object numpy cannot read ({e})"))
+    })?;
+    let untyped =
+        arr.cast::<PyUntypedArray>().map_err(|_| err(format!("{what}: expected a float array of shape {expected}")))?;
     let kind = untyped.dtype().kind();
     if !matches!(kind, b'f' | b'i' | b'u') {
         return Err(err(format!(
@@ -112,7 +112,10 @@ pub fn isometry_from_rows(m: &[f64], what: &str) -> Result<IsometryMatrix3<f64>,
         return Err(format!("{what}: entry {at} is not finite"));
     }
     if m[12] != 0.0 || m[13] != 0.0 || m[14] != 0.0 || m[15] != 1.0 {
-        return Err(format!("{what}: the last row must be (0, 0, 0, 1), got ({}, {}, {}, {})", m[12], m[13], m[14], m[15]));
+        return Err(format!(
+            "{what}: the last row must be (0, 0, 0, 1), got ({}, {}, {}, {})",
+            m[12], m[13], m[14], m[15]
+        ));
     }
     let r = Matrix3::new(m[0], m[1], m[2], m[4], m[5], m[6], m[8], m[9], m[10]);
     let error = orthonormality_error(&r);

@@ -3,7 +3,6 @@
 use kin::LoadError;
 use kin::core::KinError as CoreError;
 use kin::core::robot_file::RobotFileError as FileError;
-use kin::ik::DynIkError;
 use kin::urdf::UrdfError as UrdfParseError;
 use pyo3::PyErr;
 use pyo3::create_exception;
@@ -68,10 +67,4 @@ pub fn from_load(e: LoadError) -> PyErr {
         LoadError::RobotFile { .. } => RobotFileError::new_err(e.to_string()),
         other => kin_error(other.to_string()),
     }
-}
-
-/// An IK error that is the caller's input (never `NotConverged` or `Unreachable`, which become
-/// results) as an [`IkInputError`].
-pub fn from_ik(e: &DynIkError<f64>) -> PyErr {
-    ik_error(e.to_string())
 }

@@ -10,7 +10,7 @@ use pyo3::types::PyTuple;
 use rayon::prelude::*;
 
 use crate::convert::{first_non_finite, float_array, isometry_from_rows, view2, write_matrix, wrong_shape};
-use crate::errors::{from_ik, ik_error};
+use crate::errors::ik_error;
 use crate::robot::joint_values;
 
 /// The outcome of one IK call: the configuration reached and how close it came.
@@ -127,7 +127,8 @@ pub fn config(
     seed: u64,
 ) -> PyResult<SolverConfig> {
     let kind: SolverKind = solver.parse().map_err(|e: kin::ik::UnknownSolver| ik_error(e.to_string()))?;
-    for (name, value) in [("position_tolerance", position_tolerance), ("orientation_tolerance", orientation_tolerance)] {
+    for (name, value) in [("position_tolerance", position_tolerance), ("orientation_tolerance", orientation_tolerance)]
+    {
         if !(value.is_finite() && value >= 0.0) {
             return Err(ik_error(format!("{name}: expected a finite, non-negative number, got {value}")));
         }
@@ -155,19 +156,20 @@ fn target_of(values: &[f64], what: &str) -> PyResult<Target<f64>> {
     Ok(Target::Pose(Isometry3::from_parts(m.translation, UnitQuaternion::from_rotation_matrix(&m.rotation))))
 }
 
-/// Solves, turning `NotConverged` and `Unreachable` into unsuccessful outcomes.
+/// Solves, turning `NotConverged` and `Unreachable` into unsuccessful outcomes; any other error
+/// (the caller's input) as its message.
 fn solve(
     chain: &DynChain<f64>,
     solver: &dyn DynIkSolver<f64>,
     target: &Target<f64>,
     seed: &[f64],
-) -> Result<Outcome, DynIkError<f64>> {
+) -> Result<Outcome, String> {
     match solver.solve_dyn(chain, target, seed) {
         Ok(sol) => Ok(Outcome::of(true, &sol)),
         Err(DynIkError::NotConverged { best }) => Ok(Outcome::of(false, &best)),
         Err(DynIkError::Unreachable { .. }) => {
             // Nothing was iterated: the seed is the best there is, with its own errors.
-            let pose = chain.fk_matrix(seed).map_err(DynIkError::Length)?;
+            let pose = chain.fk_matrix(seed).map_err(|e| e.to_string())?;
             let e = target.error(&pose).component_mul(&target.weights());
             let mut q = [0.0; MAX_DOF];
             q[..seed.len()].copy_from_slice(seed);
@@ -181,7 +183,7 @@ fn solve(
                 restarts: 0,
             })
         }
-        Err(other) => Err(other),
+        Err(other) => Err(other.to_string()),
     }
 }
 
@@ -226,7 +228,7 @@ pub fn solve_one(
         }
     };
     let solver = config.build::<f64>();
-    let outcome = solve(chain, solver.as_ref(), &target, &seed).map_err(|e| from_ik(&e))?;
+    let outcome = solve(chain, solver.as_ref(), &target, &seed).map_err(ik_error)?;
     result(py, dof, &outcome)
 }
 
@@ -282,7 +284,7 @@ pub fn solve_batch<'py>(
     let solver = solver.as_ref();
     let mut q = vec![0.0; m * dof];
     let mut success = vec![false; m];
-    let run = |(i, (q, ok)): (usize, (&mut [f64], &mut bool))| -> Result<(), (usize, DynIkError<f64>)> {
+    let run = |(i, (q, ok)): (usize, (&mut [f64], &mut bool))| -> Result<(), (usize, String)> {
         let o = solve(chain, solver, &goals[i], seed_of(i)).map_err(|e| (i, e))?;
         q.copy_from_slice(&o.q[..dof]);
         *ok = o.success;
