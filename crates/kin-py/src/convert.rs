@@ -3,9 +3,7 @@
 
 use kin::nalgebra::{IsometryMatrix3, Matrix3, Rotation3, Translation3};
 use numpy::ndarray::ArrayView2;
-use numpy::{
-    PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyReadonlyArrayDyn, PyUntypedArray, PyUntypedArrayMethods,
-};
+use numpy::{PyArrayDescrMethods, PyArrayDyn, PyArrayMethods, PyUntypedArray, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
@@ -20,20 +18,41 @@ fn numpy_functions(py: Python<'_>) -> PyResult<&(Py<PyAny>, Py<PyAny>)> {
     })
 }
 
-/// `obj` as a C-contiguous float64 array (no copy when it is one already).
+/// A float64 array copied out of Python: its values in C order and its shape.
+///
+/// A copy (a few dozen bytes for one configuration) is cheaper than numpy's borrow tracking, and it
+/// leaves nothing borrowed while the GIL is released.
+#[derive(Debug, Clone)]
+pub struct Floats {
+    values: Vec<f64>,
+    shape: Vec<usize>,
+}
+
+impl Floats {
+    /// The shape.
+    pub fn shape(&self) -> &[usize] {
+        &self.shape
+    }
+
+    /// The values in C order (never fails; a `Result` so that callers read like numpy's).
+    pub fn as_slice(&self) -> Result<&[f64], std::convert::Infallible> {
+        Ok(&self.values)
+    }
+}
+
+/// `obj` as float64 values in C order, with its shape.
 ///
 /// Accepts numpy arrays and anything `numpy.asarray` reads (lists, tuples, scalars) whose dtype is a
 /// float, signed or unsigned integer; `err` builds the exception (naming `what`) for anything else.
-pub fn float_array<'py>(
-    obj: &Bound<'py, PyAny>,
-    what: &str,
-    expected: &str,
-    err: fn(String) -> PyErr,
-) -> PyResult<PyReadonlyArrayDyn<'py, f64>> {
+pub fn float_array(obj: &Bound<'_, PyAny>, what: &str, expected: &str, err: fn(String) -> PyErr) -> PyResult<Floats> {
+    let copy = |a: &Bound<'_, PyArrayDyn<f64>>| -> PyResult<Floats> {
+        let values = a.to_vec().map_err(|e| err(format!("{what}: {e}")))?;
+        Ok(Floats { values, shape: a.shape().to_vec() })
+    };
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>()
         && a.is_c_contiguous()
     {
-        return a.try_readonly().map_err(|e| err(format!("{what}: {e}")));
+        return copy(a);
     }
     let py = obj.py();
     let (asarray, float64) = numpy_functions(py)?;
@@ -56,7 +75,7 @@ pub fn float_array<'py>(
     let typed = converted
         .cast_into::<PyArrayDyn<f64>>()
         .map_err(|_| err(format!("{what}: expected a float array of shape {expected}")))?;
-    typed.try_readonly().map_err(|e| err(format!("{what}: {e}")))
+    copy(&typed)
 }
 
 /// A shape as Python prints it: `(3,)`, `(2, 7)`.

@@ -4,7 +4,7 @@
 use kin::core::{DynChain, MAX_DOF};
 use kin::ik::{DynIkError, DynIkSolver, DynSolution, SolverConfig, SolverKind, Target};
 use kin::nalgebra::{Isometry3, IsometryMatrix3, Point3, UnitQuaternion};
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;

@@ -5,11 +5,11 @@ use std::path::PathBuf;
 use kin::core::robot_file::RobotFile;
 use kin::core::{DynChain, Joint, JointKind, Limits, MAX_DOF};
 use kin::nalgebra::{Dyn, Isometry3, IsometryMatrix3, MatrixViewMut, UnitQuaternion};
-use numpy::{PyArray1, PyArray2, PyArray3, PyArray4, PyArrayMethods, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArray3, PyArray4, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
 
-use crate::convert::{first_non_finite, float_array, isometry_from_rows, view2, write_matrix, wrong_shape};
+use crate::convert::{Floats, first_non_finite, float_array, isometry_from_rows, view2, write_matrix, wrong_shape};
 use crate::errors::{self, from_core, from_file, from_load, from_urdf, kin_error};
 use crate::ik;
 
@@ -22,24 +22,23 @@ pub struct Robot {
 
 /// Joint values checked against the chain: `(values, m)` with `m = None` for one configuration of
 /// shape `(dof,)` and `Some(m)` for a batch of shape `(m, dof)`; every value finite.
-pub(crate) struct JointValues<'py> {
-    pub array: numpy::PyReadonlyArrayDyn<'py, f64>,
+pub(crate) struct JointValues {
+    pub array: Floats,
     pub batch: Option<usize>,
 }
 
-impl JointValues<'_> {
+impl JointValues {
     pub fn values(&self) -> &[f64] {
-        // `float_array` returns C-contiguous arrays only.
         self.array.as_slice().unwrap_or(&[])
     }
 }
 
-pub(crate) fn joint_values<'py>(
+pub(crate) fn joint_values(
     chain: &DynChain<f64>,
-    q: &Bound<'py, PyAny>,
+    q: &Bound<'_, PyAny>,
     what: &str,
     err: fn(String) -> PyErr,
-) -> PyResult<JointValues<'py>> {
+) -> PyResult<JointValues> {
     let dof = chain.dof();
     let expected = format!("({dof},) or (m, {dof})");
     let array = float_array(q, what, &expected, err)?;
