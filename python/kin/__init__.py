@@ -26,9 +26,11 @@ from ._kin import (
     Robot,
     RobotFileError,
     UrdfError,
+    __version__,
 )
 
 __all__ = [
+    "__version__",
     "MAX_DOF",
     "IkInputError",
     "IkResult",

@@ -14,10 +14,12 @@ import numpy.typing as npt
 
 from . import robots as robots
 
-__all__ = ["MAX_DOF", "IkInputError", "IkResult", "KinError", "Robot", "RobotFileError", "UrdfError", "robots"]
+__all__ = ["__version__", "MAX_DOF", "IkInputError", "IkResult", "KinError", "Robot", "RobotFileError", "UrdfError", "robots"]
 
 #: The most joints a robot can have (12).
 MAX_DOF: int
+#: The package's version (the kin crates' version).
+__version__: str
 
 _Array = npt.ArrayLike
 _F64 = npt.NDArray[np.float64]

@@ -8,6 +8,7 @@ from . import (
     Robot as Robot,
     RobotFileError as RobotFileError,
     UrdfError as UrdfError,
+    __version__ as __version__,
 )
 
 #: The built-in robots' names.

@@ -179,3 +179,21 @@ def test_round_trips_through_files(tmp_path):
     urdf = kin.Robot.from_urdf_string(panda.to_urdf())
     q = np.random.default_rng(3).uniform(-1, 1, size=(10, 7))
     np.testing.assert_allclose(urdf.fk(q), panda.fk(q), atol=1e-12)
+
+
+def test_from_dh_kinds_as_a_sequence():
+    rows = [[0, 0, 0.4, 0], [0, -math.pi / 2, 0.1, 0], [0, math.pi / 2, 0, -math.pi / 2]]
+    a = kin.Robot.from_dh(rows, kinds=["revolute", "R", "prismatic"])
+    b = kin.Robot.from_dh(rows, kinds="RRP")
+    assert a == b and a.kinds == "RRP"
+    # The prismatic joint's q adds to d: moving it by 0.2 moves the tool by 0.2 along its z axis.
+    t0, t1 = a.fk([0.3, 0.2, 0.0]), a.fk([0.3, 0.2, 0.2])
+    np.testing.assert_allclose(t1[:3, 3] - t0[:3, 3], 0.2 * t0[:3, 2], atol=1e-15)
+
+
+def test_package_docstring_example_and_version():
+    import doctest
+
+    assert doctest.testmod(kin, raise_on_error=True).attempted >= 3
+    assert kin.__version__.count(".") == 2
+    assert kin.MAX_DOF == 12

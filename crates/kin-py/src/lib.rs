@@ -23,6 +23,7 @@ fn _kin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RobotFileError", py.get_type::<errors::RobotFileError>())?;
     m.add("IkInputError", py.get_type::<errors::IkInputError>())?;
     m.add("MAX_DOF", kin::core::MAX_DOF)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("ROBOT_NAMES", kin::robots::NAMES.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;
     Ok(())
 }
