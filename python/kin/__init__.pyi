@@ -7,7 +7,7 @@ every array returned is a new float64 array the caller owns.
 """
 
 import os
-from typing import Optional, Sequence, Tuple, Union
+from typing import Optional, Sequence, Tuple, Union, final
 
 import numpy as np
 import numpy.typing as npt
@@ -44,6 +44,7 @@ class IkInputError(KinError):
     Not converging is never an exception: it is ``success == False``.
     """
 
+@final
 class IkResult:
     """The outcome of ``Robot.ik``. Truthy when it succeeded."""
 
@@ -70,6 +71,7 @@ class IkResult:
         """Random restarts used (0: the first attempt, from ``q0``, decided)."""
     def __bool__(self) -> bool: ...
 
+@final
 class Robot:
     """A serial robot arm: a modified (Craig) DH chain of 1 to 12 joints with names, limits, base and tool.
 
@@ -237,5 +239,5 @@ class Robot:
         """The robot as a kin robot file (TOML)."""
     def to_json(self) -> str:
         """The robot as a kin robot file (JSON); ``from_json_string`` reads it back exactly."""
-    def __eq__(self, other: object) -> bool: ...
+    def __eq__(self, value: object, /) -> bool: ...
     def __reduce__(self) -> Tuple[object, Tuple[str]]: ...

@@ -11,5 +11,17 @@ from . import (
     __version__ as __version__,
 )
 
+__all__ = [
+    "IkInputError",
+    "IkResult",
+    "KinError",
+    "MAX_DOF",
+    "ROBOT_NAMES",
+    "Robot",
+    "RobotFileError",
+    "UrdfError",
+    "__version__",
+]
+
 #: The built-in robots' names.
 ROBOT_NAMES: list[str]
