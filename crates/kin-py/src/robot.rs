@@ -120,7 +120,10 @@ impl Robot {
         kin::Robot::builtin(name).map(|inner| Robot { inner }).map_err(from_load)
     }
 
-    /// The robot of a URDF file, from link `base` to link `tip`.
+    /// The robot of a URDF file, converted exactly to modified DH, from link `base` to link `tip`.
+    ///
+    /// With neither given, a URDF that is one serial chain gives its root to its only leaf. Raises
+    /// `UrdfError` naming the file.
     #[staticmethod]
     #[pyo3(signature = (path, base = None, tip = None))]
     fn from_urdf(path: PathBuf, base: Option<&str>, tip: Option<&str>) -> PyResult<Robot> {
@@ -158,7 +161,11 @@ impl Robot {
         robot_file("<string>", text, true)
     }
 
-    /// A robot from modified-DH rows `(a_{i-1}, alpha_{i-1}, d_i, theta_i)`.
+    /// A robot from modified-DH rows `(a_{i-1}, alpha_{i-1}, d_i, theta_i)`, shape `(n, 4)`.
+    ///
+    /// `kinds`: a string such as `"RRPRRR"` or a sequence of `"R"`/`"P"` (default: all revolute).
+    /// `limits`: `(n, 2)` of `(lower, upper)`, a row `(-inf, inf)` for a continuous joint (default:
+    /// all continuous). `base`, `tool`: 4x4 rigid transforms. `joint_names` default to `joint1`...
     #[staticmethod]
     #[pyo3(signature = (rows, kinds = None, limits = None, base = None, tool = None, name = "robot", joint_names = None))]
     fn from_dh(
@@ -288,7 +295,9 @@ impl Robot {
         self.inner.chain().within_limits(q.values()).map_err(from_core)
     }
 
-    /// The tool pose: `(4, 4)` for `q` of shape `(dof,)`, `(m, 4, 4)` for `(m, dof)`.
+    /// The tool pose in the world: `(4, 4)` for `q` of shape `(dof,)`, `(m, 4, 4)` for `(m, dof)`.
+    ///
+    /// Raises `KinError` for another shape, a non-numeric dtype, or a NaN or infinite value.
     fn fk<'py>(&self, py: Python<'py>, q: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
         let chain = self.inner.chain();
         let q = joint_values(chain, q, "q", kin_error_string)?;
@@ -375,7 +384,14 @@ impl Robot {
         }
     }
 
-    /// Inverse kinematics for one target; see `kin/__init__.pyi`.
+    /// Inverse kinematics for a tool pose `(4, 4)` or a tool position `(3,)` (orientation free).
+    ///
+    /// `q0`: the first attempt's start, shape `(dof,)` (default: `limit_centres()`). `solver`:
+    /// `"dls"`, `"pinv"` or `"transpose"`. `restarts`: further attempts from random configurations
+    /// within the limits, drawn from a generator started at `seed` (so a call is deterministic).
+    /// `max_iterations` is per attempt. Returns an `IkResult` (`q`, `success`, `position_error`,
+    /// `orientation_error`, `iterations`, `restarts`, `pose`); not converging is
+    /// `success == False`, never an exception. Raises `IkInputError` for bad input.
     #[pyo3(signature = (target, q0 = None, solver = "dls", restarts = 100, position_tolerance = 1e-6,
         orientation_tolerance = 1e-6, max_iterations = 100, seed = 0))]
     #[allow(clippy::too_many_arguments)]
@@ -395,7 +411,12 @@ impl Robot {
         ik::solve_one(py, &self.inner, target, q0, &config)
     }
 
-    /// Inverse kinematics for many targets on a rayon pool; see `kin/__init__.pyi`.
+    /// Inverse kinematics for many targets: `(m, 4, 4)` poses or `(m, 3)` positions.
+    ///
+    /// `q0`: `None` (the limit centres), `(dof,)` (one start for all) or `(m, dof)`. Returns
+    /// `(q, success)` of shapes `(m, dof)` and `(m,)`; row i equals `ik(targets[i], q0[i], ...)`.
+    /// Releases the GIL and runs on a pool of `threads` threads for this call only (`None`: one per
+    /// core, `1`: serially); the results do not depend on `threads`. Other arguments as `ik`.
     #[pyo3(signature = (targets, q0 = None, solver = "dls", restarts = 100, position_tolerance = 1e-6,
         orientation_tolerance = 1e-6, max_iterations = 100, seed = 0, threads = None))]
     #[allow(clippy::too_many_arguments)]
