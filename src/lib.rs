@@ -3,6 +3,8 @@
 
 /// Closed-form IK, every solution: the [`kin_analytic`] crate.
 pub use kin_analytic as analytic;
+/// Kinematic calibration from measurements: the [`kin_calib`] crate.
+pub use kin_calib as calib;
 /// Chains, forward kinematics and Jacobians: the [`kin_core`] crate.
 pub use kin_core as core;
 /// Inverse kinematics solvers: the [`kin_ik`] crate.

@@ -243,3 +243,82 @@ fn help_exits_0() {
     }
     assert!(expect(0, &["ik", "--help"]).contains("--quaternion"));
 }
+
+#[test]
+fn analytic_ik_gives_the_nearest_and_all_solutions() {
+    let q = "0.4,-1.1,1.3,-0.8,1.2,0.3";
+    let pose = matrix(&json(&["fk", "ur5", "--q", q, "--json"])["pose"]);
+    let position = format!("{},{},{}", pose[0][3], pose[1][3], pose[2][3]);
+    let r = kin::nalgebra::Matrix3::from_fn(|i, j| pose[i][j]);
+    let u = kin::nalgebra::UnitQuaternion::from_matrix(&r);
+    let quaternion = format!("{},{},{},{}", u.i, u.j, u.k, u.w);
+    let reaches = |q: &[f64]| {
+        let reached = matrix(&json(&["fk", "ur5", "--q", &list(q), "--json"])["pose"]);
+        (0..3).all(|r| (0..4).all(|c| (reached[r][c] - pose[r][c]).abs() < 1e-9))
+    };
+    let v =
+        json(&["ik", "ur5", "--position", &position, "--quaternion", &quaternion, "--solver", "analytic", "--json"]);
+    assert_eq!(v["converged"], true, "{v}");
+    let nearest: Vec<f64> = v["q"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    assert!(reaches(&nearest));
+    let args =
+        ["ik", "ur5", "--position", &position, "--quaternion", &quaternion, "--solver", "analytic", "--all", "--json"];
+    let all = json(&args)["solutions"].as_array().unwrap().clone();
+    assert!((1..=8).contains(&all.len()), "{} solutions", all.len());
+    let original = [0.4, -1.1, 1.3, -0.8, 1.2, 0.3];
+    let mut found = false;
+    for s in &all {
+        let s: Vec<f64> = s.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+        assert!(reaches(&s), "{s:?}");
+        found |= s.iter().zip(&original).all(|(a, b)| (a - b).abs() < 1e-9);
+    }
+    assert!(found, "the configuration the pose came from is among the solutions");
+    // The excavator's position solves alone (its bucket joint kept at the seed's value).
+    let v = json(&["ik", "excavator", "--position=-0.5,0,5", "--solver", "analytic", "--all", "--json"]);
+    assert!(!v["solutions"].as_array().unwrap().is_empty());
+    refused(&["ik", "ur5", "--position", "0.3,0.2,0.4", "--all"], "--solver analytic");
+    refused(&["ik", "ur5", "--position", "0.3,0.2,0.4", "--solver", "newton"], "analytic");
+}
+
+#[test]
+fn calibrate_recovers_a_perturbed_arm() {
+    use kin::core::robot_file::RobotFile;
+    let dir = std::env::temp_dir().join(format!("kin-cli-calib-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // The true arm: the UR5 with its forearm 1 mm longer and its tool 2 mm further out.
+    let mut file = RobotFile::from_toml(kin::robots::robot_file("ur5").unwrap()).unwrap();
+    file.joints[2].a -= 0.001;
+    file.tool.xyz[2] += 0.002;
+    let truth = file.to_dyn_chain::<f64>().unwrap();
+    let mut csv = String::from("q1,q2,q3,q4,q5,q6,x,y,z\n");
+    for k in 0..200 {
+        // Spread over [-3, 3] rad, deterministically.
+        let q: Vec<f64> = (0..6).map(|i| 3.0 * ((7 * k + 13 * i) as f64 * 0.618_034).sin()).collect();
+        let p = truth.fk(&q).unwrap().translation.vector;
+        csv += &format!("{},{},{},{}\n", list(&q), p.x, p.y, p.z);
+    }
+    let measurements = dir.join("ur5.csv");
+    std::fs::write(&measurements, csv).unwrap();
+    let out = dir.join("calibrated.toml");
+    let (m, o) = (measurements.to_str().unwrap(), out.to_str().unwrap());
+    let report = json(&["calibrate", "ur5", "--measurements", m, "-o", o, "--json"]);
+    assert!(report["rms_before"].as_f64().unwrap() > 1e-3, "{report}");
+    assert!(report["rms_after"].as_f64().unwrap() < 1e-9, "{report}");
+    assert!(report["max_after"].as_f64().unwrap() < 1e-9);
+    assert!(report["fixed"].is_array() && report["parameters"].is_object());
+    // The written file is a robot every command reads, and it moves as the true arm does.
+    let q = [0.3, -1.0, 1.2, -0.4, 0.9, 0.2];
+    let pose = matrix(&json(&["fk", o, "--q", &list(&q), "--json"])["pose"]);
+    let t = truth.fk(&q).unwrap().translation.vector;
+    assert!((pose[0][3] - t.x).abs() < 1e-9 && (pose[1][3] - t.y).abs() < 1e-9 && (pose[2][3] - t.z).abs() < 1e-9);
+    let text = expect(0, &["calibrate", "ur5", "--measurements", m, "-o", o]);
+    assert!(text.contains("wrote"), "{text}");
+    // Bad measurement files.
+    let bad = dir.join("bad.csv");
+    std::fs::write(&bad, "q1,q2,x,y,z\n0,0,1,2,3\n").unwrap();
+    refused(&["calibrate", "ur5", "--measurements", bad.to_str().unwrap(), "-o", o], "bad.csv");
+    std::fs::write(&bad, "q1,q2,q3,q4,q5,q6,x,y,z\n0,0,0,0,0,nan,1,2,3\n").unwrap();
+    refused(&["calibrate", "ur5", "--measurements", bad.to_str().unwrap(), "-o", o], "bad.csv");
+    refused(&["calibrate", "ur5", "--measurements", "missing.csv", "-o", o], "missing.csv");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

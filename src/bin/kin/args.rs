@@ -45,6 +45,20 @@ pub enum Command {
     },
     /// Solve inverse kinematics for a tool position, or a pose with --quaternion.
     Ik(IkArgs),
+    /// Fit the robot's DH table, base and tool to measured tool positions or poses, and write the
+    /// calibrated robot file.
+    Calibrate {
+        /// The nominal robot and the report's format.
+        #[command(flatten)]
+        robot: RobotArgs,
+        /// The measurements: a CSV file with a header row, columns q1..qN,x,y,z (positions) or
+        /// q1..qN,x,y,z,qx,qy,qz,qw (poses, quaternion scalar last); metres and radians.
+        #[arg(long, value_name = "FILE.csv")]
+        measurements: String,
+        /// The calibrated robot file to write (.toml, or .json).
+        #[arg(short, long, value_name = "CALIBRATED.toml")]
+        output: String,
+    },
     /// Write the chain as a robot file (toml, json) or a URDF.
     Convert {
         /// The robot.
@@ -91,13 +105,39 @@ pub struct IkArgs {
     /// The configuration to start from (default: the centres of the joint ranges).
     #[arg(long, value_name = "Q1,Q2,...", allow_hyphen_values = true)]
     pub seed: Option<String>,
-    /// The solver: dls (damped least squares), pinv (the pseudo-inverse) or transpose (the Jacobian
-    /// transpose).
+    /// The solver: dls (damped least squares), pinv (the pseudo-inverse), transpose (the Jacobian
+    /// transpose) or analytic (the closed form, for chains it finds one for).
     #[arg(long, value_name = "SOLVER", default_value = "dls")]
-    pub solver: SolverKind,
+    pub solver: Solver,
+    /// Print every closed-form solution (with --solver analytic) instead of the nearest one.
+    #[arg(long)]
+    pub all: bool,
     /// Attempts from random configurations after the first, if it does not converge.
     #[arg(long, value_name = "K", default_value_t = 100)]
     pub restarts: usize,
+}
+
+/// `--solver`: a numeric solver of kin-ik, or the closed form of kin-analytic.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Solver {
+    /// An iterative solver (with `--restarts`).
+    Numeric(SolverKind),
+    /// The closed form: every solution, or the one nearest the seed within the limits.
+    Analytic,
+}
+
+impl std::str::FromStr for Solver {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "analytic" => Ok(Solver::Analytic),
+            _ => s
+                .parse()
+                .map(Solver::Numeric)
+                .map_err(|_| format!("unknown solver `{s}` (expected dls, pinv, transpose or analytic)")),
+        }
+    }
 }
 
 /// `--to`.

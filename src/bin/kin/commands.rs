@@ -1,13 +1,16 @@
 //! What each verb does: load the robot, parse the numbers, call the kin crates, print.
 
 use kin::Robot;
-use kin::core::{JointKind, Limits};
-use kin::ik::{DynIkError, DynSolution, SolverConfig, Target};
-use kin::nalgebra::{Isometry3, Matrix4, Point3, Quaternion, Translation3, UnitQuaternion};
+use kin::analytic::Analytic;
+use kin::calib::{MeasurementTable, Options, Report};
+use kin::core::robot_file::RobotFile;
+use kin::core::{Chain, JointKind, Limits, with_chain};
+use kin::ik::{DynIkError, DynSolution, IkSolver, SolverConfig, Target};
+use kin::nalgebra::{Isometry3, Matrix4, Point3, Quaternion, SVector, Translation3, UnitQuaternion};
 use serde_json::{Value, json};
 
 use crate::Failure;
-use crate::args::{Cli, Command, Format, IkArgs, RobotArgs};
+use crate::args::{Cli, Command, Format, IkArgs, RobotArgs, Solver};
 
 /// Runs one command.
 pub fn run(cli: Cli) -> Result<(), Failure> {
@@ -16,6 +19,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Fk { robot, q } => fk(&robot, &q),
         Command::Jacobian { robot, q } => jacobian(&robot, &q),
         Command::Ik(args) => ik(&args),
+        Command::Calibrate { robot, measurements, output } => calibrate(&robot, &measurements, &output),
         Command::Convert { robot, to, output } => convert(&robot, to, output.as_deref()),
     }
 }
@@ -164,8 +168,15 @@ fn ik(args: &IkArgs) -> Result<(), Failure> {
         Some(text) => joint_values("--seed", text, &robot)?,
         None => chain.limit_centres(),
     };
-    let solver = SolverConfig::new(args.solver, args.restarts).build::<f64>();
-    let (converged, q, position_error, orientation_error, iterations) = match solver.solve_dyn(chain, &target, &seed) {
+    let result = match args.solver {
+        Solver::Numeric(_) if args.all => {
+            return Err(Failure::BadInput("--all lists closed-form solutions: use it with --solver analytic".into()));
+        }
+        Solver::Numeric(kind) => SolverConfig::new(kind, args.restarts).build::<f64>().solve_dyn(chain, &target, &seed),
+        Solver::Analytic if args.all => return all_solutions(args, &robot, &target, &seed),
+        Solver::Analytic => with_chain!(chain, c => analytic(c, &target, &seed)?),
+    };
+    let (converged, q, position_error, orientation_error, iterations) = match result {
         Ok(sol) => report(true, &sol),
         Err(DynIkError::NotConverged { best }) => report(false, &best),
         Err(DynIkError::Unreachable { distance, reach }) => {
@@ -195,9 +206,94 @@ fn ik(args: &IkArgs) -> Result<(), Failure> {
     if converged { Ok(()) } else { Err(Failure::NotConverged) }
 }
 
+/// The closed form of `chain`, or bad input naming what the chain lacks.
+fn closed_form<const N: usize>(chain: &Chain<f64, N>) -> Result<Analytic<f64, N>, Failure> {
+    Analytic::new(chain).map_err(|e| Failure::BadInput(format!("--solver analytic: {e}")))
+}
+
+/// The closed-form solution nearest the seed within the limits, as a solve's outcome.
+fn analytic<const N: usize>(
+    chain: &Chain<f64, N>,
+    target: &Target<f64>,
+    seed: &[f64],
+) -> Result<Result<DynSolution<f64>, DynIkError<f64>>, Failure> {
+    let solver = closed_form(chain)?;
+    Ok(match solver.solve(chain, target, &SVector::from_column_slice(seed)) {
+        Ok(sol) => Ok(DynSolution::from(&sol)),
+        Err(e) => Err(e.into()),
+    })
+}
+
+/// Every closed-form solution of `chain` for `target` (a pose, or a position for chains whose
+/// position solves alone).
+fn solutions<const N: usize>(
+    chain: &Chain<f64, N>,
+    target: &Target<f64>,
+    seed: &[f64],
+) -> Result<Vec<Vec<f64>>, Failure> {
+    let solver = closed_form(chain)?;
+    let seed = SVector::from_column_slice(seed);
+    let all = match target {
+        Target::Position(p) => solver.solve_position_all(p, &seed),
+        _ => solver.solve_all(&target_pose(target), &seed),
+    };
+    Ok(all.iter().map(|q| q.as_slice().to_vec()).collect())
+}
+
+/// The pose of a pose target.
+fn target_pose(target: &Target<f64>) -> Isometry3<f64> {
+    match target {
+        Target::Pose(p) | Target::WeightedPose { pose: p, .. } => *p,
+        Target::Position(p) | Target::PositionZeroRotation(p) => Isometry3::translation(p.x, p.y, p.z),
+    }
+}
+
+/// `kin ik --solver analytic --all`: `{"solutions": [...]}`; none is exit status 1.
+fn all_solutions(args: &IkArgs, robot: &Robot, target: &Target<f64>, seed: &[f64]) -> Result<(), Failure> {
+    let all = with_chain!(robot.chain(), c => solutions(c, target, seed)?);
+    if args.robot.json {
+        print_json(&json!({ "solutions": all }));
+    } else {
+        println!("{} closed-form solutions", all.len());
+        for q in &all {
+            let values: Vec<String> = q.iter().map(|x| format!("{x:.6}")).collect();
+            println!("q = [{}]", values.join(", "));
+        }
+    }
+    if all.is_empty() { Err(Failure::NotConverged) } else { Ok(()) }
+}
+
 /// `(converged, q, position error, orientation error, iterations over all attempts)`.
 fn report(converged: bool, sol: &DynSolution<f64>) -> (bool, Vec<f64>, f64, f64, usize) {
     (converged, sol.q().to_vec(), sol.position_error, sol.orientation_error, sol.total_iterations)
+}
+
+/// `kin calibrate`: fit, write the calibrated robot file, print the report.
+fn calibrate(args: &RobotArgs, measurements: &str, output: &str) -> Result<(), Failure> {
+    let robot = load(args)?;
+    let text = std::fs::read_to_string(measurements).map_err(|e| Failure::BadInput(format!("{measurements}: {e}")))?;
+    let in_file = |e: kin::calib::CalibError| Failure::BadInput(format!("{measurements}: {e}"));
+    let table = kin::calib::read_csv(&text, robot.chain().dof()).map_err(in_file)?;
+    let (report, file) = with_chain!(robot.chain(), c => fit(c, &table, &robot).map_err(in_file)?);
+    let written = if output.to_ascii_lowercase().ends_with(".json") { file.to_json()? + "\n" } else { file.to_toml()? };
+    std::fs::write(output, written).map_err(|e| Failure::BadInput(format!("{output}: {e}")))?;
+    if args.json {
+        println!("{}", report.to_json());
+    } else {
+        print!("{report}");
+        println!("wrote {output}");
+    }
+    Ok(())
+}
+
+/// The calibration of `chain` from `table`, and the calibrated robot file with `robot`'s names.
+fn fit<const N: usize>(
+    chain: &Chain<f64, N>,
+    table: &MeasurementTable,
+    robot: &Robot,
+) -> Result<(Report, RobotFile), kin::calib::CalibError> {
+    let fit = kin::calib::calibrate(chain, &table.to_measurements::<N>()?, &Options::default())?;
+    Ok((fit.report(), fit.to_robot_file_like(&robot.to_robot_file())))
 }
 
 fn convert(args: &RobotArgs, to: Format, output: Option<&str>) -> Result<(), Failure> {
