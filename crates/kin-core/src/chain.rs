@@ -1,8 +1,9 @@
 //! The serial chain: validated DH rows, base and tool, and the queries that need no kinematics.
 
-use nalgebra::{Isometry3, Matrix3, RealField, SVector, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Isometry3, Matrix3, Quaternion, RealField, SVector, Translation3, UnitQuaternion, Vector3};
 
-use crate::{Joint, JointKind, KinError, Limits};
+use crate::joint::cast;
+use crate::{Joint, JointKind, KinError, Limits, SplitMix64};
 
 /// A serial chain of `N` modified (Craig) DH joints between a base and a tool transform.
 ///
@@ -70,7 +71,16 @@ fn isometry_is_finite<T: RealField + Copy>(iso: &Isometry3<T>) -> bool {
 }
 
 pub(crate) fn to_f64<T: RealField + Copy>(x: T) -> f64 {
-    x.to_subset().unwrap_or(f64::NAN)
+    cast(x)
+}
+
+/// `iso` in another scalar type, number by number (through `f64`, as [`Joint::cast`]). The
+/// quaternion's coordinates are converted as they are, not renormalised, so a cast to the same type is
+/// exact.
+pub(crate) fn cast_isometry<T: RealField + Copy, U: RealField + Copy>(iso: &Isometry3<T>) -> Isometry3<U> {
+    let t = iso.translation.vector.map(cast::<T, U>);
+    let q = iso.rotation.coords.map(cast::<T, U>);
+    Isometry3::from_parts(Translation3::from(t), UnitQuaternion::new_unchecked(Quaternion::from(q)))
 }
 
 impl<T: RealField + Copy, const N: usize> Chain<T, N> {
@@ -150,11 +160,8 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
         for i in 0..N {
             let (a, alpha) = if i == 0 { (T::zero(), T::zero()) } else { (rows[i - 1].a(), rows[i - 1].alpha()) };
             let r = rows[i];
-            let shifted = match r.kind() {
-                JointKind::Revolute => Joint::revolute(a, alpha, r.d(), r.theta()),
-                JointKind::Prismatic => Joint::prismatic(a, alpha, r.theta(), r.d()),
-            };
-            joints[i] = shifted.with_range(r.limits());
+            let row = crate::Dh { a, alpha, ..r.dh() };
+            joints[i] = Joint::from_dh(row, r.kind()).with_range(r.limits());
         }
         let chain = Chain::new(joints)?;
         Ok(match rows.last() {
@@ -167,6 +174,34 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
             }
             None => chain,
         })
+    }
+
+    /// The same chain in another scalar type (`f64` to `f32` and back, or to any `RealField`): every
+    /// joint by [`Joint::cast`], base and tool number by number, then validated as [`Chain::new`] and
+    /// [`Chain::try_with_base`] validate. A cast to the same type, or from `f32` to `f64`, is exact.
+    ///
+    /// # Errors
+    /// A number that is finite in `T` but not in `U` (an `f64` beyond `f32::MAX`) gives the error
+    /// [`Chain::new`] gives for it: [`KinError::NonFiniteParameter`] or [`KinError::NonFiniteLimit`]
+    /// naming the joint, or [`KinError::NonFiniteTransform`] naming the base or tool. Nothing is
+    /// replaced silently.
+    ///
+    /// ```
+    /// use kin_core::{Chain, Joint, KinError};
+    ///
+    /// let arm: Chain<f64, 2> =
+    ///     Chain::new([Joint::revolute(0.0, 0.0, 0.3, 0.0), Joint::revolute(0.5, 0.0, 0.0, 0.0)])?;
+    /// let arm32: Chain<f32, 2> = arm.cast()?;
+    /// assert_eq!(arm32.cast::<f64>()?.joints()[0].d(), 0.30000001192092896); // f32's nearest 0.3
+    /// assert_eq!(arm.cast::<f64>()?, arm);
+    ///
+    /// let huge: Chain<f64, 1> = Chain::new([Joint::revolute(1e300, 0.0, 0.0, 0.0)])?;
+    /// assert_eq!(huge.cast::<f32>(), Err(KinError::NonFiniteParameter { joint: 0, parameter: "a" }));
+    /// # Ok::<(), KinError>(())
+    /// ```
+    pub fn cast<U: RealField + Copy>(&self) -> Result<Chain<U, N>, KinError> {
+        let joints = self.joints.map(|j| j.cast::<U>());
+        Chain::new(joints)?.try_with_base(cast_isometry(&self.base))?.try_with_tool(cast_isometry(&self.tool))
     }
 
     /// The same chain with its base frame (the pose of frame {0} in the world) replaced.
@@ -261,6 +296,47 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
     /// NaN values.
     pub fn clamp_to_limits(&self, q: &SVector<T, N>) -> SVector<T, N> {
         SVector::from_fn(|i, _| self.joints[i].limits().clamp(q[i]))
+    }
+
+    /// A configuration drawn at random by `rng`, one joint after the other, by the one rule kin uses
+    /// wherever it samples (restarts, benchmark sets, property-test strategies, fuzz targets):
+    ///
+    /// - a bounded joint: uniform in `[lower, upper]` (computed as `lower (1 - u) + upper u`, so limits
+    ///   near the largest float do not overflow, and clamped into the limits);
+    /// - a continuous revolute joint: uniform in `[-pi, pi)`;
+    /// - a continuous (unbounded) prismatic joint: uniform in `[-1, 1)` metres.
+    ///
+    /// Every joint draws one number, so the result depends only on the chain and the generator's state.
+    /// The result is always within the limits.
+    ///
+    /// ```
+    /// use kin_core::{Chain, Joint, SplitMix64};
+    ///
+    /// let c: Chain<f64, 3> = Chain::new([
+    ///     Joint::revolute(0.0, 0.0, 0.0, 0.0).with_limits(-0.5, 0.5),
+    ///     Joint::revolute(1.0, 0.0, 0.0, 0.0),
+    ///     Joint::prismatic(0.0, 0.0, 0.0, 0.0),
+    /// ])?;
+    /// let mut rng = SplitMix64::new(42);
+    /// for _ in 0..100 {
+    ///     let q = c.random_configuration(&mut rng);
+    ///     assert!(c.within_limits(&q) && q[0].abs() <= 0.5);
+    ///     assert!(q[1].abs() <= std::f64::consts::PI && q[2].abs() <= 1.0);
+    /// }
+    /// // The same generator state gives the same configuration.
+    /// assert_eq!(c.random_configuration(&mut SplitMix64::new(1)), c.random_configuration(&mut SplitMix64::new(1)));
+    /// # Ok::<(), kin_core::KinError>(())
+    /// ```
+    pub fn random_configuration(&self, rng: &mut SplitMix64) -> SVector<T, N> {
+        SVector::from_fn(|i, _| {
+            let u = nalgebra::convert::<f64, T>(rng.next_f64());
+            let joint = &self.joints[i];
+            match (joint.limits(), joint.kind()) {
+                (Limits::Bounded { lower, upper }, _) => (lower * (T::one() - u) + upper * u).max(lower).min(upper),
+                (Limits::Continuous, JointKind::Revolute) => T::pi() * (u + u - T::one()),
+                (Limits::Continuous, JointKind::Prismatic) => u + u - T::one(),
+            }
+        })
     }
 
     /// The centre of every joint's range; continuous joints give 0.

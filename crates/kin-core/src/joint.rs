@@ -2,6 +2,11 @@
 
 use nalgebra::{Isometry3, RealField, Translation3, UnitQuaternion, Vector3};
 
+/// `x` in another scalar type, through `f64`: NaN if `T` cannot express it as an `f64`, rounded to `U`.
+pub(crate) fn cast<T: RealField + Copy, U: RealField + Copy>(x: T) -> U {
+    nalgebra::convert::<f64, U>(x.to_subset().unwrap_or(f64::NAN))
+}
+
 /// What a joint's value moves.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum JointKind {
@@ -73,6 +78,28 @@ impl<T: RealField + Copy> Limits<T> {
     }
 }
 
+/// The four numbers of a modified (Craig) DH row, by name: what [`Joint::from_dh`] takes.
+///
+/// For a revolute joint, `theta` is the offset added to the joint value; for a prismatic joint, `d` is.
+///
+/// ```
+/// use kin_core::{Dh, Joint, JointKind};
+///
+/// let elbow = Joint::from_dh(Dh { a: 0.0825, alpha: std::f64::consts::FRAC_PI_2, d: 0.0, theta: 0.0 }, JointKind::Revolute);
+/// assert_eq!(elbow, Joint::revolute(0.0825, std::f64::consts::FRAC_PI_2, 0.0, 0.0));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Dh<T> {
+    /// `a_{i-1}`: the distance from z_{i-1} to z_i along x_{i-1} (metres).
+    pub a: T,
+    /// `alpha_{i-1}`: the angle from z_{i-1} to z_i about x_{i-1} (radians).
+    pub alpha: T,
+    /// `d_i`: the offset along z_i (metres); a prismatic joint's value is added to it.
+    pub d: T,
+    /// `theta_i`: the angle about z_i (radians); a revolute joint's value is added to it.
+    pub theta: T,
+}
+
 /// One joint of a serial chain: a modified (Craig) DH row `(a_{i-1}, alpha_{i-1}, d_i, theta_i)`,
 /// the joint's kind and its limits.
 ///
@@ -81,11 +108,16 @@ impl<T: RealField + Copy> Limits<T> {
 /// added to `theta_i` and a prismatic joint's value to `d_i`. Lengths in metres, angles in radians.
 /// Joints are built without limits (continuous); add them with [`Joint::with_limits`].
 ///
+/// Build one with [`Joint::from_dh`], which names the four numbers; [`Joint::revolute`] and
+/// [`Joint::prismatic`] take them positionally (their last two in the order that puts the joint's
+/// variable last).
+///
 /// ```
-/// use kin_core::{Joint, JointKind, Limits};
+/// use kin_core::{Dh, Joint, JointKind, Limits};
 /// use std::f64::consts::FRAC_PI_2;
 ///
-/// let j = Joint::revolute(-0.3, FRAC_PI_2, 0.0, 0.0).with_limits(-3.0, 3.0);
+/// let j = Joint::from_dh(Dh { a: -0.3, alpha: FRAC_PI_2, d: 0.0, theta: 0.0 }, JointKind::Revolute)
+///     .with_limits(-3.0, 3.0);
 /// assert_eq!(j.kind(), JointKind::Revolute);
 /// assert_eq!(j.limits(), Limits::Bounded { lower: -3.0, upper: 3.0 });
 /// // At q = 0, frame {i} sits at a_{i-1} along x_{i-1}.
@@ -102,6 +134,54 @@ pub struct Joint<T> {
 }
 
 impl<T: RealField + Copy> Joint<T> {
+    /// A joint of the given kind from its DH row, without limits: the joint value is added to
+    /// `row.theta` (revolute) or to `row.d` (prismatic).
+    ///
+    /// ```
+    /// use kin_core::{Dh, Joint, JointKind};
+    ///
+    /// let slide = Joint::from_dh(Dh { a: 0.1, alpha: 0.0, d: 0.3, theta: 0.2 }, JointKind::Prismatic);
+    /// assert_eq!((slide.d(), slide.theta()), (0.3, 0.2));
+    /// assert_eq!(slide, Joint::prismatic(0.1, 0.0, 0.2, 0.3));
+    /// ```
+    pub fn from_dh(row: Dh<T>, kind: JointKind) -> Self {
+        let Dh { a, alpha, d, theta } = row;
+        Joint { kind, a, alpha, d, theta, limits: Limits::Continuous }
+    }
+
+    /// The joint's DH row by name.
+    pub fn dh(&self) -> Dh<T> {
+        Dh { a: self.a, alpha: self.alpha, d: self.d, theta: self.theta }
+    }
+
+    /// The same joint in another scalar type: every number converted through `f64` (a value `T`
+    /// cannot express as an `f64` becomes NaN) and rounded to `U` (a value beyond `U`'s range becomes
+    /// infinite). Joints are validated when a chain is built, so [`Chain::cast`](crate::Chain::cast)
+    /// and [`Chain::new`](crate::Chain::new) refuse such a joint, naming it.
+    ///
+    /// ```
+    /// use kin_core::Joint;
+    ///
+    /// let j = Joint::revolute(0.1f64, 0.2, 0.3, 0.4).with_limits(-1.0, 1.0);
+    /// let j32: Joint<f32> = j.cast();
+    /// assert_eq!(j32, Joint::revolute(0.1f32, 0.2, 0.3, 0.4).with_limits(-1.0, 1.0));
+    /// assert!(Joint::revolute(1e300f64, 0.0, 0.0, 0.0).cast::<f32>().a().is_infinite());
+    /// ```
+    pub fn cast<U: RealField + Copy>(&self) -> Joint<U> {
+        let c = cast::<T, U>;
+        Joint {
+            kind: self.kind,
+            a: c(self.a),
+            alpha: c(self.alpha),
+            d: c(self.d),
+            theta: c(self.theta),
+            limits: match self.limits {
+                Limits::Continuous => Limits::Continuous,
+                Limits::Bounded { lower, upper } => Limits::Bounded { lower: c(lower), upper: c(upper) },
+            },
+        }
+    }
+
     /// A revolute joint: `theta_i = theta_offset + q_i`, `d_i = d`.
     pub fn revolute(a: T, alpha: T, d: T, theta_offset: T) -> Self {
         Joint { kind: JointKind::Revolute, a, alpha, d, theta: theta_offset, limits: Limits::Continuous }

@@ -44,10 +44,14 @@ impl<T: RealField + Copy> Frame<T> {
         IsometryMatrix3::from_parts(Translation3::from(self.p), Rotation3::from_matrix_unchecked(self.rotation()))
     }
 
+    /// The frame with its rotation as a unit quaternion. The link product's rotation drifts from
+    /// orthonormal by a few `eps` per link, and nalgebra's matrix-to-quaternion conversion keeps that
+    /// drift in the quaternion's length, so the quaternion is renormalised (one square root): its norm is
+    /// 1 to within rounding however long the chain, in `f32` too.
     #[inline(always)]
     pub fn to_isometry(self) -> Isometry3<T> {
-        let rot = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(self.rotation()));
-        Isometry3::from_parts(Translation3::from(self.p), rot)
+        let q = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(self.rotation()));
+        Isometry3::from_parts(Translation3::from(self.p), UnitQuaternion::new_normalize(q.into_inner()))
     }
 }
 

@@ -8,6 +8,7 @@ mod error;
 mod jacobian;
 mod joint;
 mod kinematics;
+mod random;
 #[cfg(feature = "serde")]
 pub mod robot_file;
 #[cfg(feature = "proptest-support")]
@@ -15,7 +16,8 @@ pub mod strategies;
 
 pub use chain::Chain;
 pub use error::KinError;
-pub use joint::{Joint, JointKind, Limits};
+pub use joint::{Dh, Joint, JointKind, Limits};
+pub use random::SplitMix64;
 
 /// The nalgebra version kin-core is built on, re-exported so users name the same types.
 pub use nalgebra;

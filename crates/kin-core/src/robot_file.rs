@@ -39,7 +39,8 @@ use std::vec::Vec;
 use nalgebra::{Isometry3, Quaternion, RealField, Translation3, UnitQuaternion};
 use serde::{Deserialize, Serialize};
 
-use crate::{Chain, Joint, JointKind, KinError, Limits};
+use crate::chain::cast_isometry;
+use crate::{Chain, Dh, Joint, JointKind, KinError, Limits};
 
 /// The value of the `format` key this version writes and reads.
 pub const FORMAT: &str = "kin-robot/1";
@@ -300,42 +301,39 @@ pub struct RobotFile {
     pub joints: Vec<JointEntry>,
 }
 
-fn to_f64<T: RealField + Copy>(x: T) -> f64 {
-    x.to_subset().unwrap_or(f64::NAN)
-}
-
 impl RobotFile {
-    /// The file of a chain, with its robot's and joints' names. Numbers are converted to `f64`.
+    /// The file of a chain, with its robot's and joints' names. Numbers are converted to `f64` as
+    /// [`Joint::cast`] converts them.
     pub fn from_chain<T: RealField + Copy, const N: usize>(
         chain: &Chain<T, N>,
         name: &str,
         joint_names: [&str; N],
     ) -> Self {
-        let iso = |x: &Isometry3<T>| {
-            nalgebra::try_convert::<Isometry3<T>, Isometry3<f64>>(*x).unwrap_or(Isometry3::identity())
-        };
         let joints = chain
             .joints()
             .iter()
             .zip(joint_names)
-            .map(|(j, name)| JointEntry {
-                name: name.to_string(),
-                kind: j.kind(),
-                a: to_f64(j.a()),
-                alpha: to_f64(j.alpha()),
-                d: to_f64(j.d()),
-                theta: to_f64(j.theta()),
-                limits: match j.limits() {
-                    Limits::Continuous => None,
-                    Limits::Bounded { lower, upper } => Some([to_f64(lower), to_f64(upper)]),
-                },
+            .map(|(j, name)| {
+                let j = j.cast::<f64>();
+                JointEntry {
+                    name: name.to_string(),
+                    kind: j.kind(),
+                    a: j.a(),
+                    alpha: j.alpha(),
+                    d: j.d(),
+                    theta: j.theta(),
+                    limits: match j.limits() {
+                        Limits::Continuous => None,
+                        Limits::Bounded { lower, upper } => Some([lower, upper]),
+                    },
+                }
             })
             .collect();
         RobotFile {
             format: FORMAT.to_string(),
             name: name.to_string(),
-            base: Pose::from_isometry(&iso(chain.base())),
-            tool: Pose::from_isometry(&iso(chain.tool())),
+            base: Pose::from_isometry(&cast_isometry(chain.base())),
+            tool: Pose::from_isometry(&cast_isometry(chain.tool())),
             joints,
         }
     }
@@ -350,7 +348,8 @@ impl RobotFile {
         self.joints.iter().map(|j| j.name.as_str()).collect()
     }
 
-    /// The chain of the file in the scalar type `T` (converted from `f64` with [`nalgebra::convert`]).
+    /// The chain of the file in the scalar type `T`: built in `f64`, as the file holds it, then
+    /// converted by [`Chain::cast`].
     ///
     /// # Errors
     /// [`RobotFileError::JointCount`] if `N` is not [`RobotFile::dof`], [`RobotFileError::Format`] for an
@@ -361,21 +360,17 @@ impl RobotFile {
         if self.joints.len() != N {
             return Err(RobotFileError::JointCount { expected: N, found: self.joints.len() });
         }
-        let c = nalgebra::convert::<f64, T>;
-        let joints: [Joint<T>; N] = core::array::from_fn(|i| {
+        let joints: [Joint<f64>; N] = core::array::from_fn(|i| {
             let e = &self.joints[i];
-            let j = match e.kind {
-                JointKind::Revolute => Joint::revolute(c(e.a), c(e.alpha), c(e.d), c(e.theta)),
-                JointKind::Prismatic => Joint::prismatic(c(e.a), c(e.alpha), c(e.theta), c(e.d)),
-            };
+            let j = Joint::from_dh(Dh { a: e.a, alpha: e.alpha, d: e.d, theta: e.theta }, e.kind);
             match e.limits {
-                Some([lower, upper]) => j.with_limits(c(lower), c(upper)),
+                Some([lower, upper]) => j.with_limits(lower, upper),
                 None => j,
             }
         });
-        let base = nalgebra::convert::<Isometry3<f64>, Isometry3<T>>(self.base.to_isometry("base")?);
-        let tool = nalgebra::convert::<Isometry3<f64>, Isometry3<T>>(self.tool.to_isometry("tool")?);
-        Ok(Chain::new(joints)?.try_with_base(base)?.try_with_tool(tool)?)
+        let base = self.base.to_isometry("base")?;
+        let tool = self.tool.to_isometry("tool")?;
+        Ok(Chain::new(joints)?.try_with_base(base)?.try_with_tool(tool)?.cast()?)
     }
 
     fn check_format(&self) -> Result<(), RobotFileError> {

@@ -96,16 +96,17 @@ fn non_finite_joint_values_give_non_finite_results() {
 
 #[test]
 fn manipulability_vanishes_at_singularities() {
-    // Planar 2R arm with unit links: the 3x2 linear block has manipulability |sin q2|; with the
-    // two unit z rotation rows, J^T J = [[a, b], [b, c]] + [[1, 1], [1, 1]].
+    // Planar 2R arm with unit links. Worked by hand: the columns are v1 = z x p (p the tip), v2 =
+    // z x (p - p2), both with w = z, so J^T J = [[|p|^2 + 1, v1.v2 + 1], [v1.v2 + 1, 2]] with
+    // |p|^2 = 2 + 2 cos q2 and v1.v2 = 1 + cos q2: det = 2 - cos^2 q2, manipulability
+    // sqrt(1 + sin^2 q2) whatever q1 is.
     let arm: Chain<f64, 2> = Chain::new([Joint::revolute(0.0, 0.0, 0.0, 0.0), Joint::revolute(1.0, 0.0, 0.0, 0.0)])
         .unwrap()
         .with_tool(Translation3::new(1.0, 0.0, 0.0).into());
     for q2 in [0.3f64, 1.0, 2.0] {
         let q = SVector::<f64, 2>::new(0.4, q2);
-        let j = arm.jacobian(&q);
-        let expected = (j.transpose() * j).determinant().sqrt();
-        assert!((arm.manipulability(&q) - expected).abs() < 1e-12);
+        let expected = (1.0 + q2.sin().powi(2)).sqrt();
+        assert!((arm.manipulability(&q) - expected).abs() < 1e-12, "q2 = {q2}");
     }
     // The Panda stretched straight up (q4 = 0 is its elbow singularity) loses rank.
     let panda_like: Chain<f64, 6> = Chain::new([
