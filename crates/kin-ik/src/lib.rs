@@ -3,7 +3,7 @@
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
 pub mod batch;
-mod driver;
+pub mod driver;
 mod error;
 mod linalg;
 mod quintic;

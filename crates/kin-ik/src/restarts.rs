@@ -2,18 +2,17 @@
 
 use std::time::{Duration, Instant};
 
-use kin_core::{Chain, JointKind, Limits};
+use kin_core::{Chain, SplitMix64};
 use nalgebra::{RealField, SVector};
 
-use crate::driver::c;
 use crate::{IkError, IkSolver, Iteration, Observer, Settings, Solution, Target};
 
 /// A solver that retries `inner` from random configurations when an attempt does not converge.
 ///
-/// The first attempt starts from the caller's seed; each restart starts from a configuration drawn
-/// uniformly within the joint limits (continuous revolute joints in `[-pi, pi]`, unbounded slides within
-/// 1 m of the seed) by a deterministic generator seeded with `seed`, so the same inputs always give the
-/// same answer. Work is bounded by `(1 + restarts) * inner.settings().max_iterations` iterations; an
+/// The first attempt starts from the caller's seed; each restart starts from a configuration drawn by
+/// [`Chain::random_configuration`] (uniform within the joint limits, continuous revolute joints in
+/// `[-pi, pi)`, unbounded slides in `[-1, 1)` m) with a [`SplitMix64`] generator seeded with `seed`, so
+/// the same inputs always give the same answer. Attempts are ranked by their [`Solution::cost`]. Work is bounded by `(1 + restarts) * inner.settings().max_iterations` iterations; an
 /// optional `time_budget` also stops restarting once it has passed (checked between attempts, so it
 /// makes results depend on the machine's speed; leave it `None` for reproducible answers).
 ///
@@ -69,43 +68,6 @@ impl<S> Restarts<S> {
     }
 }
 
-/// SplitMix64 (Steele, Lea and Flood, 2014): small, fast, and plenty for drawing seeds.
-#[derive(Debug, Clone)]
-pub(crate) struct SplitMix64(u64);
-
-impl SplitMix64 {
-    pub(crate) fn new(seed: u64) -> Self {
-        SplitMix64(seed)
-    }
-
-    /// A uniform number in `[0, 1)`.
-    pub(crate) fn next_f64(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
-
-/// A configuration drawn uniformly within `chain`'s limits.
-pub(crate) fn random_configuration<T: RealField + Copy, const N: usize>(
-    chain: &Chain<T, N>,
-    around: &SVector<T, N>,
-    rng: &mut SplitMix64,
-) -> SVector<T, N> {
-    SVector::from_fn(|i, _| {
-        let u = c::<T>(rng.next_f64());
-        let joint = &chain.joints()[i];
-        match (joint.limits(), joint.kind()) {
-            (Limits::Bounded { lower, upper }, _) => (lower + (upper - lower) * u).min(upper),
-            (Limits::Continuous, JointKind::Revolute) => T::pi() * (u * c(2.0) - T::one()),
-            (Limits::Continuous, JointKind::Prismatic) => around[i] + u * c(2.0) - T::one(),
-        }
-    })
-}
-
 /// Tags every iteration with the attempt it belongs to.
 struct Attempt<'a, T, const N: usize> {
     observer: &'a mut dyn Observer<T, N>,
@@ -138,7 +100,7 @@ impl<T: RealField + Copy, const N: usize, S: IkSolver<T, N>> IkSolver<T, N> for 
         let mut total = 0;
         let mut attempts = 0;
         for attempt in 0..=self.restarts {
-            let start = if attempt == 0 { *seed } else { random_configuration(chain, seed, &mut rng) };
+            let start = if attempt == 0 { *seed } else { chain.random_configuration(&mut rng) };
             attempts = attempt;
             let mut tagged = Attempt { observer: &mut *observer, attempt };
             match self.inner.solve_observed(chain, target, &start, &mut tagged) {
@@ -149,10 +111,7 @@ impl<T: RealField + Copy, const N: usize, S: IkSolver<T, N>> IkSolver<T, N> for 
                 }
                 Err(IkError::NotConverged { best: b }) => {
                     total += b.total_iterations;
-                    let score = |s: &Solution<T, N>| {
-                        s.position_error * s.position_error + s.orientation_error * s.orientation_error
-                    };
-                    if best.as_ref().is_none_or(|old| score(&b) < score(old)) {
+                    if best.as_ref().is_none_or(|old| b.cost < old.cost) {
                         best = Some(b);
                     }
                 }

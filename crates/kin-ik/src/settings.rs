@@ -1,5 +1,9 @@
 //! Settings every solver shares: termination, limits and the null-space term.
 
+use nalgebra::RealField;
+
+use crate::Target;
+
 /// What the driver does with joint limits at every step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default)]
 pub enum LimitPolicy {
@@ -101,6 +105,15 @@ impl Default for Stall {
 /// 100 iterations, 1e-6 m and 1e-6 rad, limits clamped, no null-space term, no step clamp, no stall
 /// detection.
 ///
+/// # Tolerances and the scalar type
+/// A tolerance finer than the scalar type resolves cannot be met, only run out of iterations. So the
+/// tolerances a solve uses ([`Settings::tolerances`]) are never below what `T` resolves at the target:
+/// `position_tolerance` is raised to `32 eps (1 + |p|)` metres (with `p` the target position) and
+/// `orientation_tolerance` to `32 eps` radians, each times the largest weight of its rows, where `eps`
+/// is `T`'s machine epsilon. In `f64` that is 7e-15 m at 1 m and changes nothing in practice; in `f32`
+/// it is 7.6e-6 m at 1 m and 3.8e-6 rad, so the default settings mean "as close as `f32` gets" and an
+/// `f32` chain solves with them.
+///
 /// ```
 /// use kin_ik::{LimitPolicy, Settings};
 ///
@@ -111,9 +124,11 @@ impl Default for Stall {
 pub struct Settings {
     /// The most steps one attempt takes (each evaluation of a rejected step counts too).
     pub max_iterations: usize,
-    /// Converged when the (weighted) position error is at most this, in metres.
+    /// Converged when the weighted position error is at most this, in metres (at least the scalar's
+    /// floor, see [`Settings::tolerances`]).
     pub position_tolerance: f64,
-    /// Converged when the (weighted) orientation error is at most this, in radians.
+    /// Converged when the weighted orientation error is at most this, in radians (at least the
+    /// scalar's floor, see [`Settings::tolerances`]).
     pub orientation_tolerance: f64,
     /// What to do with joint limits.
     pub limits: LimitPolicy,
@@ -140,7 +155,33 @@ impl Default for Settings {
     }
 }
 
+/// How many machine epsilons of the scalar type the tolerances are at least (see [`Settings`]).
+const TOLERANCE_FLOOR_EPS: f64 = 32.0;
+
 impl Settings {
+    /// The (weighted) position and orientation tolerances a solve for `target` in the scalar `T`
+    /// converges within: `position_tolerance` and `orientation_tolerance`, each raised to the floor `T`
+    /// resolves (see [`Settings`], "Tolerances and the scalar type").
+    ///
+    /// ```
+    /// use kin_ik::{Settings, Target};
+    /// use nalgebra::Point3;
+    ///
+    /// let s = Settings::default();
+    /// assert_eq!(s.tolerances(&Target::Position(Point3::new(0.5f64, 0.0, 0.5))), (1e-6, 1e-6));
+    /// let (p, r) = s.tolerances(&Target::Pose(nalgebra::Isometry3::<f32>::translation(0.5, 0.0, 0.5)));
+    /// assert!(p > 1e-6 && p < 1e-5 && r > 1e-6 && r < 1e-5);
+    /// ```
+    pub fn tolerances<T: RealField + Copy>(&self, target: &Target<T>) -> (T, T) {
+        let w = target.weights();
+        let heaviest = |rows: core::ops::Range<usize>| rows.fold(T::zero(), |m, i| m.max(w[i]));
+        let eps = T::default_epsilon() * nalgebra::convert::<f64, T>(TOLERANCE_FLOOR_EPS);
+        let size = T::one() + target.position().coords.norm();
+        let p = nalgebra::convert::<f64, T>(self.position_tolerance).max(eps * size * heaviest(0..3));
+        let r = nalgebra::convert::<f64, T>(self.orientation_tolerance).max(eps * heaviest(3..6));
+        (p, r)
+    }
+
     /// The first setting that makes no sense, named, or `None`.
     pub(crate) fn invalid(&self) -> Option<&'static str> {
         let positive = |x: f64| x.is_finite() && x >= 0.0;

@@ -1,14 +1,18 @@
 //! What a solve returns, and what it reports at every iteration.
 
 use kin_core::Chain;
-use nalgebra::{IsometryMatrix3, RealField, SVector};
+use nalgebra::{IsometryMatrix3, RealField, SVector, Vector6};
 
 use crate::Target;
 
 /// A solved configuration and how it was reached.
 ///
-/// Errors are the norms of the target's weighted error rows at `q` (see [`Target`](crate::Target)):
-/// metres for `position_error`, radians for `orientation_error` (0 for position-only targets).
+/// `position_error` and `orientation_error` are physical: the norms of the unweighted error
+/// `(dp; dr)` at `q` (see [`Target`](crate::Target)) over the rows the target uses (weight above
+/// zero), in metres and radians; a row the target ignores does not count, so a position-only target
+/// has `orientation_error` 0. `cost` is what the solver minimised: the weighted `|W e|^2 / 2`.
+/// Convergence is judged by the weighted norms (see [`Settings`](crate::Settings)), which for
+/// `Pose`, `Position` and `PositionZeroRotation` targets (unit weights) are these errors.
 #[derive(Debug, Clone, Copy)]
 #[non_exhaustive]
 pub struct Solution<T, const N: usize> {
@@ -17,10 +21,13 @@ pub struct Solution<T, const N: usize> {
     pub q: SVector<T, N>,
     /// The tool pose at `q`.
     pub pose: IsometryMatrix3<T>,
-    /// The position error at `q`, metres.
+    /// The position error at `q` over the position rows the target uses, metres (unweighted).
     pub position_error: T,
-    /// The orientation error at `q`, radians.
+    /// The orientation error at `q` over the rotation rows the target uses, radians (unweighted).
     pub orientation_error: T,
+    /// The weighted cost `|W e|^2 / 2` at `q`: what the solver minimises, and how
+    /// [`Restarts`](crate::Restarts) ranks attempts.
+    pub cost: T,
     /// Steps taken in the attempt that produced `q`.
     pub iterations: usize,
     /// Steps taken over all attempts (equal to `iterations` without restarts).
@@ -46,12 +53,15 @@ impl<T: RealField + Copy, const N: usize> Solution<T, N> {
     /// ```
     pub fn evaluate(chain: &Chain<T, N>, target: &Target<T>, q: SVector<T, N>) -> Self {
         let pose = chain.fk_matrix(&q);
-        let e = target.error(&pose).component_mul(&target.weights());
+        let w = target.weights();
+        let raw = target.error(&pose);
+        let (position_error, orientation_error) = physical_errors(&raw, &w);
         Solution {
             q,
             pose,
-            position_error: e.fixed_rows::<3>(0).norm(),
-            orientation_error: e.fixed_rows::<3>(3).norm(),
+            position_error,
+            orientation_error,
+            cost: raw.component_mul(&w).norm_squared() * nalgebra::convert::<f64, T>(0.5),
             iterations: 0,
             total_iterations: 0,
             restarts: 0,
@@ -59,10 +69,17 @@ impl<T: RealField + Copy, const N: usize> Solution<T, N> {
     }
 }
 
+/// The norms of the unweighted error's position and rotation rows, counting only rows with a positive
+/// weight.
+pub(crate) fn physical_errors<T: RealField + Copy>(raw: &Vector6<T>, w: &Vector6<T>) -> (T, T) {
+    let used = Vector6::from_fn(|i, _| if w[i] > T::zero() { raw[i] } else { T::zero() });
+    (used.fixed_rows::<3>(0).norm(), used.fixed_rows::<3>(3).norm())
+}
+
 impl<T: RealField + Copy, const N: usize> PartialEq for Solution<T, N> {
     fn eq(&self, o: &Self) -> bool {
-        (self.q, self.pose, self.position_error, self.orientation_error)
-            == (o.q, o.pose, o.position_error, o.orientation_error)
+        (self.q, self.pose, self.position_error, self.orientation_error, self.cost)
+            == (o.q, o.pose, o.position_error, o.orientation_error, o.cost)
             && (self.iterations, self.total_iterations, self.restarts) == (o.iterations, o.total_iterations, o.restarts)
     }
 }
@@ -80,10 +97,12 @@ pub struct Iteration<T, const N: usize> {
     pub q: SVector<T, N>,
     /// The tool pose at `q`.
     pub pose: IsometryMatrix3<T>,
-    /// The (weighted) position error at `q`, metres.
+    /// The position error at `q`, metres, as [`Solution::position_error`] (unweighted, used rows).
     pub position_error: T,
-    /// The (weighted) orientation error at `q`, radians.
+    /// The orientation error at `q`, radians, as [`Solution::orientation_error`].
     pub orientation_error: T,
+    /// The weighted cost `|W e|^2 / 2` at `q`, as [`Solution::cost`].
+    pub cost: T,
     /// The step taken from `q` (after limits), or `None` when the attempt ends here.
     pub step: Option<SVector<T, N>>,
     /// The damping used for the step (`lambda^2` of damped least squares; 0 for undamped rules).
@@ -97,8 +116,8 @@ impl<T: RealField + Copy, const N: usize> PartialEq for Iteration<T, N> {
     fn eq(&self, o: &Self) -> bool {
         (self.attempt, self.index, self.accepted) == (o.attempt, o.index, o.accepted)
             && (self.q, self.pose, self.step) == (o.q, o.pose, o.step)
-            && (self.position_error, self.orientation_error, self.damping)
-                == (o.position_error, o.orientation_error, o.damping)
+            && (self.position_error, self.orientation_error, self.cost, self.damping)
+                == (o.position_error, o.orientation_error, o.cost, o.damping)
     }
 }
 

@@ -197,7 +197,7 @@ mod tests {
 
     #[test]
     fn both_rotation_errors_agree_over_the_whole_range() {
-        let mut rng = crate::restarts::SplitMix64::new(3);
+        let mut rng = kin_core::SplitMix64::new(3);
         for k in 0..2000 {
             let axis = Vector3::new(rng.next_f64() - 0.5, rng.next_f64() - 0.5, rng.next_f64() - 0.5);
             let angle = std::f64::consts::PI * (k as f64 / 2000.0).powf(0.3);

@@ -3,13 +3,14 @@
 use kin_core::Chain;
 use nalgebra::{Isometry3, IsometryMatrix3, Point3, RealField, SVector, UnitQuaternion};
 
-use crate::driver::{c, to_f64};
+use crate::driver::{c, to_f64, unwrap_near};
 use crate::{IkError, IkSolver, Iteration, Target};
 
 /// How a straight line is cut into equal segments.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Segments {
-    /// This many equal segments (at least 1; 0 counts as 1).
+    /// This many equal segments (at least 1; 0 counts as 1; at most [`Segments::MAX`], more is refused
+    /// with [`IkError::InvalidSettings`]).
     Count(usize),
     /// As few equal segments as keep each one at most `length` metres long and (for pose targets) at
     /// most `angle` radians of rotation.
@@ -21,13 +22,20 @@ pub enum Segments {
     },
 }
 
+impl Segments {
+    /// The most segments a line is cut into: [`Segments::Count`] above it is refused, and
+    /// [`Segments::MaxLength`] is capped at it, so that no request can ask for unbounded work or memory.
+    pub const MAX: usize = 1_000_000;
+}
+
 /// One solved waypoint of a [`CartesianPath`].
 #[derive(Debug, Clone)]
 #[non_exhaustive]
 pub struct Waypoint<T: nalgebra::Scalar, const N: usize> {
     /// The waypoint's target: a point on the line (a pose on it, for pose targets).
     pub target: Target<T>,
-    /// The joint solution.
+    /// The joint solution, with continuous revolute joints unwrapped to within pi of the previous
+    /// waypoint's (see [`CartesianPath::joint_path`]).
     pub q: SVector<T, N>,
     /// The tool pose reached.
     pub pose: IsometryMatrix3<T>,
@@ -59,7 +67,9 @@ impl<T: RealField + Copy, const N: usize> CartesianPath<T, N> {
         self.waypoints.iter().flat_map(|w| w.iterates.iter())
     }
 
-    /// The joint solutions of the waypoints, in order.
+    /// The joint solutions of the waypoints, in order. Continuous revolute joints are unwrapped: each
+    /// waypoint's value is within pi of the previous one's (the start's, for the first), so the path
+    /// is continuous even where the solver's answer wrapped past pi.
     pub fn joint_path(&self) -> impl Iterator<Item = &SVector<T, N>> {
         self.waypoints.iter().map(|w| &w.q)
     }
@@ -110,7 +120,8 @@ fn between<T: RealField + Copy>(start: &Isometry3<T>, goal: &Target<T>, s: T) ->
 ///
 /// # Errors
 /// A [`PathError`] naming the first waypoint that could not be solved, carrying the solver's error
-/// and the path solved so far. An invalid `Segments::MaxLength` (non-finite or non-positive) or a
+/// and the path solved so far. An invalid `Segments::MaxLength` (non-finite or non-positive), a
+/// `Segments::Count` above [`Segments::MAX`], or a
 /// non-finite goal or start fails at waypoint 0 with the corresponding [`IkError`].
 ///
 /// ```
@@ -146,6 +157,9 @@ pub fn straight_line<T: RealField + Copy, const N: usize>(
         return fail(path, IkError::NonFiniteSeed { joint });
     }
     let count = match segments {
+        Segments::Count(n) if n > Segments::MAX => {
+            return fail(path, IkError::InvalidSettings("Segments::Count must be at most Segments::MAX (1e6)"));
+        }
         Segments::Count(n) => n.max(1),
         Segments::MaxLength { length, angle } => {
             if !(length.is_finite() && length > 0.0 && angle.is_finite() && angle > 0.0) {
@@ -158,8 +172,8 @@ pub fn straight_line<T: RealField + Copy, const N: usize>(
                 }
                 Target::Position(_) | Target::PositionZeroRotation(_) => 0.0,
             };
-            // At most a million segments, so that a tiny limit cannot ask for unbounded work.
-            ((distance / length).ceil().max((turn / angle).ceil()).clamp(1.0, 1e6)) as usize
+            // At most Segments::MAX, so that a tiny limit cannot ask for unbounded work.
+            ((distance / length).ceil().max((turn / angle).ceil()).clamp(1.0, Segments::MAX as f64)) as usize
         }
     };
     let (a, b) = (Point3::from(start_iso.translation.vector), goal.position());
@@ -174,7 +188,7 @@ pub fn straight_line<T: RealField + Copy, const N: usize>(
                 for p in &iterates {
                     path.max_deviation = path.max_deviation.max(distance_to_segment(p, &a, &b));
                 }
-                q = sol.q;
+                q = unwrap_near(chain, &q, &sol.q);
                 path.waypoints.push(Waypoint { target, q, pose: sol.pose, iterations: sol.total_iterations, iterates });
             }
             Err(error) => return Err(PathError { index: k - 1, error, path }),

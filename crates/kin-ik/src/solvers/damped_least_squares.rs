@@ -14,7 +14,7 @@ pub enum Damping {
     },
     /// Levenberg–Marquardt with error-dependent damping (T. Sugihara, *Solvability-unconcerned inverse
     /// kinematics by the Levenberg–Marquardt method*, IEEE T-RO 27(5), 2011; C. Chan and P. Lawrence,
-    /// 1988): `lambda^2 = mu * E + bias`, with `E = |e|^2 / 2` the current weighted cost, so the damping
+    /// 1988): `lambda^2 = mu * E + bias * s^2`, with `E = |e|^2 / 2` the current weighted cost, so the damping
     /// fades as the error does. A step that does not lower the cost is taken back and `mu` multiplied
     /// by 10; an accepted step divides `mu` by 10, down to `mu_min`.
     Adaptive {
@@ -24,7 +24,11 @@ pub enum Damping {
         mu_min: f64,
         /// The bias added to `lambda^2`, which keeps the step finite at singularities (Sugihara's
         /// `w_bar_N`; he suggests 1e-3 for arms about a metre long without step rejection; with it,
-        /// the default 1e-6 converges in far fewer iterations near a solution).
+        /// the default 1e-6 converges in far fewer iterations near a solution). Relative to the
+        /// Jacobian's scale: the term added is `bias * s^2`, with `s^2` the smaller of the mean
+        /// squared row norms of the weighted Jacobian's position rows and of its rotation rows (each
+        /// counted only if used and not zero). So the same arm in millimetres or in hundreds of
+        /// metres is damped alike; an absolute bias would swamp a millimetre arm's position rows.
         bias: f64,
     },
 }
@@ -92,6 +96,21 @@ impl DampedLeastSquares {
 }
 
 impl StepRule for DampedLeastSquares {
+    fn validate(&self) -> Result<(), &'static str> {
+        match self.damping {
+            Damping::Fixed { lambda } if !(lambda.is_finite() && lambda >= 0.0) => {
+                Err("Damping::Fixed lambda must be finite and non-negative")
+            }
+            Damping::Adaptive { mu_min, .. } if !(mu_min.is_finite() && mu_min > 0.0) => {
+                Err("Damping::Adaptive mu_min must be finite and positive")
+            }
+            Damping::Adaptive { bias, .. } if !(bias.is_finite() && bias >= 0.0) => {
+                Err("Damping::Adaptive bias must be finite and non-negative")
+            }
+            _ => Ok(()),
+        }
+    }
+
     fn rejects_worse(&self) -> bool {
         matches!(self.damping, Damping::Adaptive { .. })
     }
@@ -109,12 +128,12 @@ impl StepRule for DampedLeastSquares {
         j: &SMatrix<T, 6, N>,
         e: &Vector6<T>,
         cost: T,
-        rows: crate::linalg::Rows,
+        rows: crate::driver::Rows,
         state: &mut StepState<T>,
     ) -> SVector<T, N> {
         let lambda2 = match self.damping {
             Damping::Fixed { lambda } => c::<T>(lambda * lambda),
-            Damping::Adaptive { bias, .. } => state.mu * cost + c(bias),
+            Damping::Adaptive { bias, .. } => state.mu * cost + c::<T>(bias) * crate::linalg::row_scale2(j, rows),
         };
         state.damping = lambda2;
         // Only a zero damping at a singular J fails to factorise; then no step is the honest answer.

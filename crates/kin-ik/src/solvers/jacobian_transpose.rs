@@ -43,7 +43,7 @@ impl StepRule for JacobianTranspose {
         j: &SMatrix<T, 6, N>,
         e: &Vector6<T>,
         _cost: T,
-        _rows: crate::linalg::Rows,
+        _rows: crate::driver::Rows,
         _state: &mut StepState<T>,
     ) -> SVector<T, N> {
         let g = j.transpose() * e;

@@ -6,8 +6,8 @@ use crate::solver::driven_solver;
 
 /// Newton–Raphson with the Moore–Penrose pseudo-inverse: `dq = step_scale * J^+ e`.
 ///
-/// `J^+` is rank-revealing: singular values of `J` below `singular_value_cutoff` are dropped rather than
-/// inverted, so a step at a singularity stays finite (it does not move along lost directions). Computed
+/// `J^+` is rank-revealing: singular values of `J` below `singular_value_cutoff` times the largest are
+/// dropped rather than inverted, so a step at a singularity stays finite (it does not move along lost directions). Computed
 /// as `J^T (J J^T)^+` from the 6x6 symmetric eigen-decomposition of `J J^T`. A full step
 /// (`step_scale = 1`) converges quadratically near a solution and can overshoot far from one, so the
 /// default settings bound every step to a norm of 0.5 (`settings.max_step`, radians and metres; set it
@@ -36,7 +36,9 @@ pub struct PseudoInverse {
     pub settings: Settings,
     /// The fraction of the Newton step taken, in `(0, 1]` (default 1: the full step).
     pub step_scale: f64,
-    /// Singular values of `J` below this are treated as zero (default 1e-6).
+    /// Singular values of `J` below this fraction of its largest are treated as zero (default 1e-6;
+    /// relative, so the same arm in millimetres or in hundreds of metres keeps the same directions).
+    /// Never below what `T` resolves through `J J^T`: `8 sqrt(eps)`, 1.2e-7 in `f64`, 2.8e-3 in `f32`.
     pub singular_value_cutoff: f64,
 }
 
@@ -51,12 +53,22 @@ impl Default for PseudoInverse {
 }
 
 impl StepRule for PseudoInverse {
+    fn validate(&self) -> Result<(), &'static str> {
+        if !(self.step_scale.is_finite() && self.step_scale > 0.0 && self.step_scale <= 1.0) {
+            return Err("PseudoInverse step_scale must be in (0, 1]");
+        }
+        if !(self.singular_value_cutoff.is_finite() && self.singular_value_cutoff >= 0.0) {
+            return Err("PseudoInverse singular_value_cutoff must be finite and non-negative");
+        }
+        Ok(())
+    }
+
     fn step<T: RealField + Copy, const N: usize>(
         &self,
         j: &SMatrix<T, 6, N>,
         e: &Vector6<T>,
         _cost: T,
-        _rows: crate::linalg::Rows,
+        _rows: crate::driver::Rows,
         _state: &mut StepState<T>,
     ) -> SVector<T, N> {
         crate::linalg::pinv_step(j, e, c(self.singular_value_cutoff)) * c::<T>(self.step_scale)
