@@ -9,7 +9,7 @@
 //! [`checks::solve`].
 
 use arbitrary::{Arbitrary, Unstructured};
-use kin_core::{Chain, Joint, KinError, Limits};
+use kin_core::{Chain, Dh, Joint, JointKind, KinError, Limits};
 use kin_ik::{DampedLeastSquares, Damping, IkSolver, JacobianTranspose, PseudoInverse, Restarts, Settings, Target};
 use nalgebra::{Isometry3, RealField, SVector};
 
@@ -77,18 +77,16 @@ fn build<T: RealField + Copy, const N: usize>(
     tool: Option<Transform>,
     configs: &[[Num; 7]],
 ) -> Option<Chain<T, N>> {
-    let c = nalgebra::convert::<f64, T>;
+    // Rows are drawn in f64 and converted by kin's one conversion, Joint::cast.
     let joints: [Joint<T>; N] = core::array::from_fn(|i| {
         let r = rows[i];
-        let j = if r.prismatic {
-            Joint::prismatic(c(r.a.0), c(r.alpha.0), c(r.theta.0), c(r.d.0))
-        } else {
-            Joint::revolute(c(r.a.0), c(r.alpha.0), c(r.d.0), c(r.theta.0))
-        };
+        let kind = if r.prismatic { JointKind::Prismatic } else { JointKind::Revolute };
+        let j = Joint::from_dh(Dh { a: r.a.0, alpha: r.alpha.0, d: r.d.0, theta: r.theta.0 }, kind);
         match r.limits {
-            Some((lo, hi)) => j.with_limits(c(lo.0), c(hi.0)),
+            Some((lo, hi)) => j.with_limits(lo.0, hi.0),
             None => j,
         }
+        .cast::<T>()
     });
     let expect = expected_error(&joints);
     let built = if standard { Chain::from_standard_dh(joints) } else { Chain::new(joints) };
@@ -188,10 +186,10 @@ fn solves<const N: usize>(chain: &Chain<f64, N>, goal: &SVector<f64, N>, seed: &
         Box::new(JacobianTranspose::default().with_settings(settings)),
     ];
     for s in &solvers {
-        checks::solve(s.as_ref(), 0, chain, &target, seed);
+        checks::solve(s.as_ref(), true, 0, chain, &target, seed);
     }
     let wrapped = Restarts::new(DampedLeastSquares::default().with_settings(settings)).with_restarts(2);
-    checks::solve(&wrapped, 2, chain, &target, seed);
+    checks::solve(&wrapped, true, 2, chain, &target, seed);
 }
 
 /// The drawn input.

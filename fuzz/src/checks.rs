@@ -209,6 +209,7 @@ enum Expected {
 
 fn expected<const N: usize>(
     settings: &Settings,
+    rule_valid: bool,
     chain: &Chain<f64, N>,
     target: &Target<f64>,
     seed: &SVector<f64, N>,
@@ -223,7 +224,7 @@ fn expected<const N: usize>(
         || settings
             .stall
             .is_some_and(|st| st.window == 0 || !(st.ratio.is_finite() && st.ratio > 0.0 && st.ratio <= 1.0));
-    if bad_settings {
+    if bad_settings || !rule_valid {
         return Expected::InvalidSettings;
     }
     if !target_finite(target) {
@@ -236,15 +237,45 @@ fn expected<const N: usize>(
     if let Some(j) = seed.iter().position(|x| !x.is_finite()) {
         return Expected::NonFiniteSeed(j);
     }
-    if w.fixed_rows::<3>(0).iter().any(|&x| x > 0.0)
-        && let Some(reach) = chain.reach_bound()
-    {
-        let distance = (target.position().coords - chain.base().translation.vector).norm();
-        if distance > reach * (1.0 + 1e-9) + 1e-12 {
+    // Reach decides only over the weighted axes, and only when the lightest weight times the excess
+    // over the reach bound exceeds the position tolerance.
+    let d = target.position().coords - chain.base().translation.vector;
+    let used: Vec<usize> = (0..3).filter(|&i| w[i] > 0.0).collect();
+    if let (false, Some(reach)) = (used.is_empty(), chain.reach_bound()) {
+        let distance = used.iter().map(|&i| d[i] * d[i]).sum::<f64>().sqrt();
+        let lightest = used.iter().map(|&i| w[i]).fold(f64::INFINITY, f64::min);
+        let excess = distance - reach * (1.0 + 1e-9) - 1e-12;
+        if excess > 0.0 && lightest * excess > tolerances(settings, target).0 {
             return Expected::Unreachable;
         }
     }
     Expected::Iterates
+}
+
+/// The (weighted) tolerances a solve converges within, as `Settings` documents them: each tolerance
+/// raised to 32 eps (times 1 + |target position| for the position), times the largest weight of its rows.
+pub fn tolerances(settings: &Settings, target: &Target<f64>) -> (f64, f64) {
+    let w = target.weights();
+    let eps = 32.0 * f64::EPSILON;
+    let heaviest = |r: std::ops::Range<usize>| r.map(|i| w[i]).fold(0.0, f64::max);
+    let p = settings.position_tolerance.max(eps * (1.0 + target.position().coords.norm()) * heaviest(0..3));
+    (p, settings.orientation_tolerance.max(eps * heaviest(3..6)))
+}
+
+/// The physical errors at `q`, computed afresh: the norms of the unweighted position and rotation
+/// error rows that the target uses (weight above zero).
+pub fn physical_errors<const N: usize>(chain: &Chain<f64, N>, target: &Target<f64>, q: &SVector<f64, N>) -> (f64, f64) {
+    let tool = chain.fk(q);
+    let dp = target.position().coords - tool.translation.vector;
+    let w = target.weights();
+    let dr = match target {
+        Target::Pose(p) | Target::WeightedPose { pose: p, .. } => (p.rotation * tool.rotation.inverse()).scaled_axis(),
+        Target::Position(_) | Target::PositionZeroRotation(_) => nalgebra::Vector3::zeros(),
+    };
+    let mask = |v: nalgebra::Vector3<f64>, r0: usize| {
+        nalgebra::Vector3::from_fn(|i, _| if w[r0 + i] > 0.0 { v[i] } else { 0.0 }).norm()
+    };
+    (mask(dp, 0), mask(dr, 3))
 }
 
 /// Whether every number of a target is finite (computed here, not by [`Target::is_finite`]).
@@ -297,6 +328,7 @@ pub enum Outcome {
 /// - a `NotConverged` carries a finite best `q`, within the limits under `Clamp`.
 pub fn solve<const N: usize>(
     solver: &dyn IkSolver<f64, N>,
+    rule_valid: bool,
     restarts: usize,
     chain: &Chain<f64, N>,
     target: &Target<f64>,
@@ -317,7 +349,7 @@ pub fn solve<const N: usize>(
         }
     };
     let result = solver.solve_observed(chain, target, seed, &mut watch);
-    let expect = expected(&settings, chain, target, seed);
+    let expect = expected(&settings, rule_valid, chain, target, seed);
     let check_budget = |s: &Solution<f64, N>| {
         assert!(s.iterations <= max_it, "{} iterations in one attempt, budget {max_it}", s.iterations);
         assert!(s.total_iterations <= budget, "{} iterations in all, budget {budget}", s.total_iterations);
@@ -332,8 +364,7 @@ pub fn solve<const N: usize>(
         Ok(sol) => {
             assert_eq!(expect, Expected::Iterates, "solved although validation should refuse");
             check_budget(&sol);
-            let (tp, tr) = (settings.position_tolerance, settings.orientation_tolerance);
-            assert!(sol.position_error <= tp && sol.orientation_error <= tr, "Ok with reported errors past tolerance");
+            let (tp, tr) = tolerances(&settings, target);
             let (ep, er) = task_errors(chain, target, &sol.q);
             let w = target.weights();
             let (wp, wr) = (w.fixed_rows::<3>(0).amax(), w.fixed_rows::<3>(3).amax());
@@ -346,6 +377,14 @@ pub fn solve<const N: usize>(
                 "Ok, but FK at q = {:?} misses the target by {ep:e} m, {er:e} rad (tolerances {tp:e}, {tr:e}; reported \
                  {:e}, {:e})\ntarget {target:?}\nsettings {settings:?}",
                 sol.q,
+                sol.position_error,
+                sol.orientation_error
+            );
+            // The reported errors are the physical ones, over the rows the target uses.
+            let (pp, pr) = physical_errors(chain, target, &sol.q);
+            assert!(
+                (sol.position_error - pp).abs() <= 1e-9 * (1.0 + pp) && (sol.orientation_error - pr).abs() <= 1e-9 * (1.0 + pr),
+                "reported errors {:e} m, {:e} rad; recomputed {pp:e}, {pr:e}",
                 sol.position_error,
                 sol.orientation_error
             );

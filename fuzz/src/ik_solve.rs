@@ -57,21 +57,29 @@ fn settings(u: &mut Unstructured<'_>) -> Result<Settings> {
     })
 }
 
-/// One of the four solvers (two of them damped least squares), with drawn parameters.
-fn solver<const N: usize>(u: &mut Unstructured<'_>, settings: Settings) -> Result<(Box<dyn IkSolver<f64, N>>, u8)> {
+/// One of the four solvers (two of them damped least squares), with drawn parameters, and whether
+/// those parameters are valid (as the solvers' documentation states the ranges).
+fn solver<const N: usize>(u: &mut Unstructured<'_>, settings: Settings) -> Result<(Box<dyn IkSolver<f64, N>>, bool)> {
     let kind = u.arbitrary::<u8>()? % 4;
-    let s: Box<dyn IkSolver<f64, N>> = match kind {
+    let finite_non_negative = |x: f64| x.is_finite() && x >= 0.0;
+    Ok(match kind {
         0 => {
-            Box::new(PseudoInverse { settings, step_scale: usually(u, 1.0)?, singular_value_cutoff: usually(u, 1e-6)? })
+            let (step_scale, singular_value_cutoff) = (usually(u, 1.0)?, usually(u, 1e-6)?);
+            let valid = step_scale.is_finite() && step_scale > 0.0 && step_scale <= 1.0
+                && finite_non_negative(singular_value_cutoff);
+            (Box::new(PseudoInverse { settings, step_scale, singular_value_cutoff }), valid)
         }
-        1 => Box::new(DampedLeastSquares { settings, damping: Damping::Fixed { lambda: usually(u, 0.05)? } }),
-        2 => Box::new(DampedLeastSquares {
-            settings,
-            damping: Damping::Adaptive { mu_min: usually(u, 1.0)?, bias: usually(u, 1e-6)? },
-        }),
-        _ => Box::new(JacobianTranspose { settings }),
-    };
-    Ok((s, kind))
+        1 => {
+            let lambda = usually(u, 0.05)?;
+            (Box::new(DampedLeastSquares { settings, damping: Damping::Fixed { lambda } }), finite_non_negative(lambda))
+        }
+        2 => {
+            let (mu_min, bias) = (usually(u, 1.0)?, usually(u, 1e-6)?);
+            let valid = mu_min.is_finite() && mu_min > 0.0 && finite_non_negative(bias);
+            (Box::new(DampedLeastSquares { settings, damping: Damping::Adaptive { mu_min, bias } }), valid)
+        }
+        _ => (Box::new(JacobianTranspose { settings }), true),
+    })
 }
 
 /// A target: either made of arbitrary numbers, or the chain's pose at a drawn configuration (then
@@ -119,15 +127,15 @@ fn seed<const N: usize>(u: &mut Unstructured<'_>, chain: &Chain<f64, N>) -> Resu
 
 fn run<const N: usize>(u: &mut Unstructured<'_>, chain: &Chain<f64, N>) -> Result<Outcome> {
     let settings = settings(u)?;
-    let (inner, _) = solver::<N>(u, settings)?;
+    let (inner, valid) = solver::<N>(u, settings)?;
     let target = target(u, chain)?;
     let seed = seed(u, chain)?;
     Ok(if u.arbitrary()? {
         let restarts = usize::from(u.arbitrary::<u8>()? % 4);
         let wrapped = Restarts::new(inner).with_restarts(restarts).with_seed(u.arbitrary()?);
-        checks::solve(&wrapped, restarts, chain, &target, &seed)
+        checks::solve(&wrapped, valid, restarts, chain, &target, &seed)
     } else {
-        checks::solve(inner.as_ref(), 0, chain, &target, &seed)
+        checks::solve(inner.as_ref(), valid, 0, chain, &target, &seed)
     })
 }
 

@@ -133,7 +133,7 @@ impl KPeer {
         let mut start = *seed;
         for attempt in 0..=self.restarts {
             if attempt > 0 {
-                start = crate::random_configuration(chain, rng);
+                start = chain.random_configuration(rng);
             }
             arm.set_joint_positions_clamped(start.as_slice());
             if self.solver.solve_with_constraints(arm, target, &constraints).is_ok() {

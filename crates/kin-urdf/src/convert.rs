@@ -7,7 +7,7 @@
 //! URDF turn each joint about (slide along) the same line in space at `q = 0`, so their products of
 //! motions agree for every `q` (the product-of-exponentials view of a serial chain).
 
-use kin_core::{Chain, Joint, JointKind, Limits};
+use kin_core::{Chain, Dh, Joint, JointKind, Limits};
 use nalgebra::{Isometry3, Matrix3, RealField, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 use crate::{UrdfError, UrdfPath};
@@ -239,6 +239,143 @@ fn choose_parallel(pairs: &[Pair], size: f64, tol: f64) -> Vec<bool> {
     }
 }
 
+/// A movable joint on the path: its name, kind and limits.
+struct MovingJoint {
+    name: String,
+    kind: JointKind,
+    limits: Limits<f64>,
+}
+
+/// The path at `q = 0`, in the base link's frame.
+struct ZeroPose {
+    /// Each movable joint's axis as a line: a point and the unit direction.
+    lines: Vec<(Vector3<f64>, Vector3<f64>)>,
+    joints: Vec<MovingJoint>,
+    /// Every link: its name, the number of movable joints above it, its pose.
+    links: Vec<(String, usize, Isometry3<f64>)>,
+    /// The tip link's pose.
+    tip: Isometry3<f64>,
+}
+
+/// Where the walk down the axes starts: frame {0} if the base link's frame can serve as it, the point
+/// where the previous normal meets the first axis (`d_1 = 0` there), and the previous x axis.
+#[derive(Clone, Copy)]
+struct Start {
+    frame0: Option<Frame>,
+    foot: Vector3<f64>,
+    prev_x: Option<Vector3<f64>>,
+}
+
+/// Step 2, frame {0}: the base link's own frame when its x axis is (to within `tol` at the tip) a
+/// common normal of its z axis and the first joint axis, so that the chain's base is the identity;
+/// otherwise DH frame 1 itself.
+fn frame_zero(lines: &[(Vector3<f64>, Vector3<f64>)], lever: f64, tol: f64) -> Start {
+    let Some((p1, z1)) = lines.first() else {
+        return Start { frame0: None, foot: Vector3::zeros(), prev_x: None };
+    };
+    let tilt = Vector3::x().dot(z1).abs();
+    let n0 = Vector3::x().cross(z1);
+    let compatible = tilt * (1.0 + lever) <= tol && n0.norm() > 0.5 && p1.dot(&n0.normalize()).abs() <= tol;
+    if compatible {
+        let (_, u) = closest_params(&Vector3::zeros(), &Vector3::x(), p1, z1);
+        Start { frame0: Some(Frame::identity()), foot: p1 + z1 * u, prev_x: Some(Vector3::x()) }
+    } else {
+        Start { frame0: None, foot: p1 - z1 * p1.dot(z1), prev_x: None }
+    }
+}
+
+/// Step 3, the DH frames: frame i has z along axis i and x along the common normal to axis i + 1
+/// ([`next_frame`]); the last keeps the previous x.
+fn dh_frames(
+    lines: &[(Vector3<f64>, Vector3<f64>)],
+    pairs: &[Pair],
+    parallel: &[bool],
+    tol: f64,
+    start: Start,
+) -> Vec<Frame> {
+    let (mut foot, mut prev_x) = (start.foot, start.prev_x);
+    let mut frames: Vec<Frame> = Vec::with_capacity(lines.len());
+    for (i, &(p, z)) in lines.iter().enumerate() {
+        let (Some(next), Some(pair)) = (lines.get(i + 1), pairs.get(i)) else {
+            // The last frame: origin where the previous normal meets the axis, x kept.
+            let x = perpendicular(&prev_x.unwrap_or_else(Vector3::x), &z);
+            frames.push(Frame { x, z, o: foot });
+            break;
+        };
+        let (frame, next_foot) = next_frame((p, z), *next, pair, parallel[i], tol, foot, prev_x);
+        frames.push(frame);
+        prev_x = Some(frame.x);
+        foot = next_foot;
+    }
+    frames
+}
+
+/// One DH frame on the axis `(p, z)` with its x along the common normal to the next axis, and where
+/// that normal meets the next axis.
+fn next_frame(
+    (p, z): (Vector3<f64>, Vector3<f64>),
+    (p2, z2): (Vector3<f64>, Vector3<f64>),
+    pair: &Pair,
+    parallel: bool,
+    tol: f64,
+    foot: Vector3<f64>,
+    prev_x: Option<Vector3<f64>>,
+) -> (Frame, Vector3<f64>) {
+    let (origin, mut x, a, next_foot);
+    if let (false, Some((t, u))) = (parallel, pair.params) {
+        // Skew or intersecting: the common normal is unique.
+        origin = p + z * t;
+        let far = p2 + z2 * u;
+        // c is perpendicular to z only to about 1e-16 / s relative: project it exactly, or the
+        // frame's rotation would be off by that much (and a far tool with it).
+        x = reject(&pair.c, &z).normalize();
+        a = (far - origin).dot(&x);
+        next_foot = far;
+    } else {
+        // Parallel or anti-parallel: any normal will do; take the one through `foot` (d_i = 0).
+        // The offset between the lines is measured at `foot`, where the normal must meet both
+        // (which matters when the axes are only nearly parallel).
+        origin = foot;
+        let nearest = p2 + z2 * (origin - p2).dot(&z2);
+        let v_perp = reject(&(nearest - origin), &z);
+        let dist = v_perp.norm();
+        if dist > tol {
+            x = v_perp / dist;
+            a = dist;
+        } else {
+            // Coincident axes.
+            x = perpendicular(&prev_x.unwrap_or_else(Vector3::x), &z);
+            a = v_perp.dot(&x);
+        }
+        let reach = origin + x * a;
+        next_foot = p2 + z2 * (reach - p2).dot(&z2);
+    }
+    // Of the two directions of the normal, keep the one closer to the previous x axis (small theta
+    // offsets); without one, or when both are as close, the one with a >= 0.
+    let flip = match prev_x {
+        Some(px) if x.dot(&px).abs() > 1e-9 => x.dot(&px) < 0.0,
+        _ => a < 0.0,
+    };
+    if flip {
+        x = -x;
+    }
+    (Frame { x, z, o: origin }, next_foot)
+}
+
+/// Step 4, the rows: row i read off `inv(F_{i-1}) F_i`, with the joint's kind and limits.
+fn rows(first: Frame, frames: &[Frame], joints: &[MovingJoint]) -> Vec<Joint<f64>> {
+    let mut prev = first;
+    frames
+        .iter()
+        .zip(joints)
+        .map(|(f, j)| {
+            let (a, alpha, theta, d) = row(&prev, f);
+            prev = *f;
+            Joint::from_dh(Dh { a, alpha, d, theta }, j.kind).with_range(j.limits)
+        })
+        .collect()
+}
+
 impl UrdfPath {
     /// The path converted to a modified-DH table with the default [`ConvertOptions`].
     ///
@@ -265,132 +402,50 @@ impl UrdfPath {
     /// # Ok::<(), kin_urdf::UrdfError>(())
     /// ```
     pub fn table_with(&self, options: &ConvertOptions) -> Result<DhTable, UrdfError> {
-        // Poses at q = 0: the joint frames of the movable joints (their axes as lines) and the links.
-        let mut pose = Isometry3::identity();
-        let mut lines: Vec<(Vector3<f64>, Vector3<f64>)> = Vec::new();
-        let mut kinds = Vec::new();
-        let mut names = Vec::new();
-        let mut limits: Vec<Limits<f64>> = Vec::new();
-        // (link, number of movable joints above it, pose at zero)
-        let mut link_poses = vec![(self.base.clone(), 0usize, pose)];
-        for s in &self.steps {
-            pose *= s.origin;
-            if let crate::model::Motion::Moving { kind, axis, limits: l } = s.motion {
-                lines.push((pose.translation.vector, pose.rotation * axis.into_inner()));
-                kinds.push(kind);
-                names.push(s.joint.clone());
-                limits.push(l);
-            }
-            link_poses.push((s.child.clone(), lines.len(), pose));
-        }
-        let tip = pose;
-        let n = lines.len();
-
+        let zero = self.zero_pose();
         let tol = options.tolerance;
         // The robot's size, and the exact common normals of consecutive axes.
-        let size = lines.iter().map(|(p, _)| p.norm()).fold(tip.translation.vector.norm(), f64::max);
-        let pairs: Vec<Pair> = lines.windows(2).map(|w| Pair::new(&w[0], &w[1])).collect();
+        let size = zero.lines.iter().map(|(p, _)| p.norm()).fold(zero.tip.translation.vector.norm(), f64::max);
+        let pairs: Vec<Pair> = zero.lines.windows(2).map(|w| Pair::new(&w[0], &w[1])).collect();
         let parallel = choose_parallel(&pairs, size, tol);
         // The lever arm of an approximation: the robot and the feet of the exact normals.
         let lever =
             pairs.iter().zip(&parallel).filter(|(_, par)| !**par).map(|(pair, _)| pair.reach).fold(size, f64::max);
-
-        // Frame {0}: the base link's own frame when its x axis is (to within `tol` at the tip) a common
-        // normal of its z axis and the first joint axis, so that the chain's base is the identity;
-        // otherwise DH frame 1 itself.
-        let mut frame0: Option<Frame> = None;
-        // Where the previous normal meets the current axis (d_i = 0 there).
-        let mut foot = Vector3::zeros();
-        let mut prev_x: Option<Vector3<f64>> = None;
-        if let Some((p1, z1)) = lines.first() {
-            let tilt = Vector3::x().dot(z1).abs();
-            let n0 = Vector3::x().cross(z1);
-            let compatible = tilt * (1.0 + lever) <= tol && n0.norm() > 0.5 && p1.dot(&n0.normalize()).abs() <= tol;
-            if compatible {
-                let (_, u) = closest_params(&Vector3::zeros(), &Vector3::x(), p1, z1);
-                foot = p1 + z1 * u;
-                frame0 = Some(Frame::identity());
-                prev_x = Some(Vector3::x());
-            } else {
-                foot = p1 - z1 * p1.dot(z1);
-            }
-        }
-
-        let mut frames: Vec<Frame> = Vec::with_capacity(n);
-        for i in 0..n {
-            let (p, z) = lines[i];
-            let (Some(&(p2, z2)), Some(pair)) = (lines.get(i + 1), pairs.get(i)) else {
-                // The last frame: origin where the previous normal meets the axis, x kept.
-                let x = perpendicular(&prev_x.unwrap_or_else(Vector3::x), &z);
-                frames.push(Frame { x, z, o: foot });
-                break;
-            };
-            let (origin, mut x, a, next_foot);
-            if let (false, Some((t, u))) = (parallel[i], pair.params) {
-                // Skew or intersecting: the common normal is unique.
-                origin = p + z * t;
-                let far = p2 + z2 * u;
-                // c is perpendicular to z only to about 1e-16 / s relative: project it exactly, or the
-                // frame's rotation would be off by that much (and a far tool with it).
-                x = reject(&pair.c, &z).normalize();
-                a = (far - origin).dot(&x);
-                next_foot = far;
-            } else {
-                // Parallel or anti-parallel: any normal will do; take the one through `foot` (d_i = 0).
-                // The offset between the lines is measured at `foot`, where the normal must meet both
-                // (which matters when the axes are only nearly parallel).
-                origin = foot;
-                let nearest = p2 + z2 * (origin - p2).dot(&z2);
-                let v_perp = reject(&(nearest - origin), &z);
-                let dist = v_perp.norm();
-                if dist > tol {
-                    x = v_perp / dist;
-                    a = dist;
-                } else {
-                    // Coincident axes.
-                    x = perpendicular(&prev_x.unwrap_or_else(Vector3::x), &z);
-                    a = v_perp.dot(&x);
-                }
-                let reach = origin + x * a;
-                next_foot = p2 + z2 * (reach - p2).dot(&z2);
-            }
-            // Of the two directions of the normal, keep the one closer to the previous x axis (small
-            // theta offsets); without one, or when both are as close, the one with a >= 0.
-            let flip = match prev_x {
-                Some(px) if x.dot(&px).abs() > 1e-9 => x.dot(&px) < 0.0,
-                _ => a < 0.0,
-            };
-            if flip {
-                x = -x;
-            }
-            frames.push(Frame { x, z, o: origin });
-            prev_x = Some(x);
-            foot = next_foot;
-        }
-
-        let first = frame0.or_else(|| frames.first().copied()).unwrap_or_else(Frame::identity);
-        let mut joints = Vec::with_capacity(n);
-        let mut prev = first;
-        for (i, f) in frames.iter().enumerate() {
-            let (a, alpha, theta, d) = row(&prev, f);
-            let joint = match kinds[i] {
-                JointKind::Revolute => Joint::revolute(a, alpha, d, theta),
-                JointKind::Prismatic => Joint::prismatic(a, alpha, theta, d),
-            };
-            joints.push(joint.with_range(limits[i]));
-            prev = *f;
-        }
+        let start = frame_zero(&zero.lines, lever, tol);
+        let frames = dh_frames(&zero.lines, &pairs, &parallel, tol, start);
+        let first = start.frame0.or_else(|| frames.first().copied()).unwrap_or_else(Frame::identity);
+        let joints = rows(first, &frames, &zero.joints);
         let base = first.isometry();
         let last = frames.last().map_or(base, Frame::isometry);
-        let tool = last.inv_mul(&tip);
-        let links = link_poses
+        let tool = last.inv_mul(&zero.tip);
+        let links = zero
+            .links
             .into_iter()
             .map(|(link, k, pose)| {
                 let frame = if k == 0 { base } else { frames[k - 1].isometry() };
                 LinkOffset { link, frame: k, offset: frame.inv_mul(&pose) }
             })
             .collect();
+        let names = zero.joints.iter().map(|j| j.name.clone()).collect();
         Ok(DhTable { base_link: self.base.clone(), tip_link: self.tip.clone(), names, joints, base, tool, links })
+    }
+
+    /// Step 1, the path at `q = 0`: every movable joint's axis as a line in the base link's frame, and
+    /// every link's pose.
+    fn zero_pose(&self) -> ZeroPose {
+        let mut pose = Isometry3::identity();
+        let mut zero =
+            ZeroPose { lines: Vec::new(), joints: Vec::new(), links: vec![(self.base.clone(), 0, pose)], tip: pose };
+        for s in &self.steps {
+            pose *= s.origin;
+            if let crate::model::Motion::Moving { kind, axis, limits } = s.motion {
+                zero.lines.push((pose.translation.vector, pose.rotation * axis.into_inner()));
+                zero.joints.push(MovingJoint { name: s.joint.clone(), kind, limits });
+            }
+            zero.links.push((s.child.clone(), zero.lines.len(), pose));
+        }
+        zero.tip = pose;
+        zero
     }
 
     /// The path converted to a chain of `N` joints in the scalar type `T` (default options).
@@ -416,8 +471,8 @@ impl DhTable {
         self.joints.len()
     }
 
-    /// The table as a chain of `N` joints in the scalar type `T` (the geometry is computed in `f64` and
-    /// converted with [`nalgebra::convert`]).
+    /// The table as a chain of `N` joints in the scalar type `T` (the geometry is computed in `f64`,
+    /// built as a `Chain<f64, N>` and converted by [`Chain::cast`]).
     ///
     /// # Errors
     /// [`UrdfError::JointCount`] if `N` is not the table's length; [`UrdfError::Chain`] if a parameter,
@@ -441,19 +496,7 @@ impl DhTable {
                 found: self.joints.len(),
             });
         }
-        let c = nalgebra::convert::<f64, T>;
-        let joints: [Joint<T>; N] = core::array::from_fn(|i| {
-            let j = &self.joints[i];
-            let row = match j.kind() {
-                JointKind::Revolute => Joint::revolute(c(j.a()), c(j.alpha()), c(j.d()), c(j.theta())),
-                JointKind::Prismatic => Joint::prismatic(c(j.a()), c(j.alpha()), c(j.theta()), c(j.d())),
-            };
-            row.with_range(match j.limits() {
-                Limits::Continuous => Limits::Continuous,
-                Limits::Bounded { lower, upper } => Limits::Bounded { lower: c(lower), upper: c(upper) },
-            })
-        });
-        let iso = nalgebra::convert::<Isometry3<f64>, Isometry3<T>>;
-        Ok(Chain::new(joints)?.try_with_base(iso(self.base))?.try_with_tool(iso(self.tool))?)
+        let joints: [Joint<f64>; N] = core::array::from_fn(|i| self.joints[i]);
+        Ok(Chain::new(joints)?.try_with_base(self.base)?.try_with_tool(self.tool)?.cast()?)
     }
 }
