@@ -13,8 +13,8 @@ use std::time::{Duration, Instant};
 
 use kin::core::{Chain, JointKind};
 use kin::ik::{
-    CartesianPath, DampedLeastSquares, IkSolver, JacobianTranspose, LimitPolicy, PseudoInverse, Segments, Settings,
-    Target, Trace, straight_line,
+    CartesianPath, DampedLeastSquares, IkSolver, JacobianTranspose, PseudoInverse, Segments, Target, Trace,
+    straight_line,
 };
 use kin::nalgebra::{Point3, Vector3, Vector4};
 use plotters::prelude::*;
@@ -36,15 +36,6 @@ fn guesses() -> [(&'static str, Vector4<f64>); 2] {
 
 /// The report's method: the full 6x4 geometric Jacobian with error (dp, 0, 0, 0), the Moore–Penrose
 /// pseudo-inverse, a full step, no joint limits, iterated to 1e-5 m.
-fn report_solver() -> PseudoInverse {
-    PseudoInverse::default().with_settings(Settings {
-        limits: LimitPolicy::Ignore,
-        max_step: None,
-        position_tolerance: 1e-5,
-        ..Settings::default()
-    })
-}
-
 fn goal() -> Target<f64> {
     Target::PositionZeroRotation(Point3::new(GOAL[0], GOAL[1], GOAL[2]))
 }
@@ -175,7 +166,7 @@ fn section_ik(w: &mut impl Write, arm: &Chain<f64, 4>) -> Result<(), Box<dyn Err
     )?;
     for (name, seed) in guesses() {
         let mut trace = Trace::default();
-        let sol = report_solver().solve_observed(arm, &goal(), &seed, &mut trace)?;
+        let sol = PseudoInverse::lab_report().solve_observed(arm, &goal(), &seed, &mut trace)?;
         writeln!(w)?;
         writeln!(w, "From the {name} q0 = {}:", joints(&seed))?;
         iteration_table(w, &trace)?;
@@ -188,7 +179,7 @@ fn section_ik(w: &mut impl Write, arm: &Chain<f64, 4>) -> Result<(), Box<dyn Err
     writeln!(w, "angles wrapped into [-pi, pi]:")?;
     writeln!(w, "{:<22}  {:<13}  {:>10}  {:>12}  q", "solver", "from", "iterations", "error m")?;
     let solvers: [(&str, Box<dyn IkSolver<f64, 4>>); 4] = [
-        ("report's method", Box::new(report_solver())),
+        ("report's method", Box::new(PseudoInverse::lab_report())),
         ("PseudoInverse", Box::new(PseudoInverse::default())),
         ("DampedLeastSquares", Box::new(DampedLeastSquares::default())),
         ("JacobianTranspose", Box::new(JacobianTranspose::default())),
@@ -227,7 +218,7 @@ fn section_line(
 ) -> Result<(Path4, Vec<Path4>), Box<dyn Error>> {
     title(w, "3. Straight-line motion to (-0.5, 0, 5)")?;
     writeln!(w, "9 equal segments, each waypoint solved by the report's method from the previous solution:")?;
-    let solver = report_solver();
+    let solver = PseudoInverse::lab_report();
     let nine = straight_line(&solver, arm, q0, &goal(), Segments::Count(9))?;
     writeln!(
         w,
@@ -289,7 +280,7 @@ fn section_timing(
     budget: Duration,
 ) -> Result<(), Box<dyn Error>> {
     title(w, "4. Timing")?;
-    let solver = report_solver();
+    let solver = PseudoInverse::lab_report();
     let target = goal();
     // Warm up, then solve repeatedly for the time budget.
     for _ in 0..100 {

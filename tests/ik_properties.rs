@@ -13,7 +13,9 @@
 //! excavator poses it crawls, restarts or not; so only its measured success rate is checked.
 
 use kin::core::{Chain, strategies::configuration};
-use kin::ik::{DampedLeastSquares, IkSolver, JacobianTranspose, PseudoInverse, Restarts, Settings, Target};
+use kin::ik::{
+    DampedLeastSquares, IkError, IkSolver, JacobianTranspose, PseudoInverse, Restarts, Settings, Solution, Target,
+};
 use kin::robots;
 use nalgebra::SVector;
 use proptest::prelude::*;
@@ -72,32 +74,67 @@ fn meets<const N: usize>(
     Ok(())
 }
 
+/// The laws of one FK-then-IK problem (a target made by FK at `q`, a seed `q + noise`), for every solver
+/// but the Jacobian transpose (measured instead: see `first_attempt_success_rates`):
+///
+/// 1. the first attempt alone either converges to a configuration within the limits whose FK meets
+///    the target within the tolerances and whose reported error is FK's, or ends `NotConverged` with a
+///    finite best within the limits whose cost is no higher than the seed's;
+/// 2. with restarts (`DampedLeastSquares::for_restarts`, 100 restarts: the configuration the
+///    benchmark protocol measures), it converges, when `q` is not near a singularity (the smallest
+///    singular value of the Jacobian rows the target uses at least 0.01). Near one the target lies
+///    on or near a fold of the workspace, where damped steps converge only linearly and the
+///    tolerance may not be met within the budget (the excavator stretched straight out, a recorded
+///    failure below); there law 1 still holds for every attempt.
 fn check_round_trip<const N: usize>(chain: &Chain<f64, N>, q: SVector<f64, N>, noise: SVector<f64, N>, pose: bool) {
     let target = target_for(chain, &q, pose);
     let seed = q + noise;
+    let seed_cost = Solution::evaluate(chain, &target, chain.clamp_to_limits(&seed)).cost;
     for (name, solver) in solvers::<N>() {
         if name == "jacobian transpose" {
-            // Measured instead: see first_attempt_success_rates.
             continue;
         }
-        let solver = Restarts::new(solver).with_restarts(5);
-        let sol =
-            solver.solve(chain, &target, &seed).unwrap_or_else(|e| panic!("{name}: {e} (q = {q}, seed = {seed})"));
-        meets(chain, &solver, &target, &sol.q).unwrap_or_else(|e| panic!("{name}: {e} (q = {q}, seed = {seed})"));
-        let dp = (chain.fk(&sol.q).translation.vector - target.position().coords).norm();
-        assert!((sol.position_error - dp).abs() < 1e-12, "{name}: reported error {} vs {dp}", sol.position_error);
+        match solver.solve(chain, &target, &seed) {
+            Ok(sol) => {
+                meets(chain, solver.as_ref(), &target, &sol.q)
+                    .unwrap_or_else(|e| panic!("{name}: {e} (q = {q}, seed = {seed})"));
+                let dp = (chain.fk(&sol.q).translation.vector - target.position().coords).norm();
+                assert!(
+                    (sol.position_error - dp).abs() < 1e-12,
+                    "{name}: reported error {} vs {dp}",
+                    sol.position_error
+                );
+            }
+            Err(IkError::NotConverged { best }) => {
+                assert!(
+                    best.q.iter().all(|x| x.is_finite()) && chain.within_limits(&best.q),
+                    "{name}: best {}",
+                    best.q
+                );
+                assert!(best.cost <= seed_cost, "{name}: best cost {} above the seed's {seed_cost}", best.cost);
+            }
+            Err(e) => panic!("{name}: {e} (q = {q}, seed = {seed})"),
+        }
     }
+    if smallest_singular_value(chain, &q, pose) < 0.01 {
+        return;
+    }
+    let solver = Restarts::new(DampedLeastSquares::for_restarts()).with_restarts(100);
+    let sol = solver.solve(chain, &target, &seed).unwrap_or_else(|e| panic!("restarts: {e} (q = {q}, seed = {seed})"));
+    meets(chain, &solver, &target, &sol.q).unwrap_or_else(|e| panic!("restarts: {e} (q = {q}, seed = {seed})"));
 }
 
-/// A fixed generator seed: a local solver fails on a rare problem (see above), so CI runs the same
-/// problems every time rather than a new sample.
-fn fixed(cases: u32) -> ProptestConfig {
-    ProptestConfig {
-        cases,
-        rng_seed: proptest::test_runner::RngSeed::Fixed(0x6b69_6e21),
-        failure_persistence: None,
-        ..ProptestConfig::default()
-    }
+/// The smallest singular value of the Jacobian rows a target uses (all six for a pose, the position
+/// rows otherwise), from nalgebra's eigen-decomposition of `J J^T` (concrete sizes).
+fn smallest_singular_value<const N: usize>(chain: &Chain<f64, N>, q: &SVector<f64, N>, pose: bool) -> f64 {
+    let j = chain.jacobian(q);
+    let smallest = if pose {
+        (j * j.transpose()).symmetric_eigen().eigenvalues.min()
+    } else {
+        let jp = j.fixed_rows::<3>(0);
+        (jp * jp.transpose()).symmetric_eigen().eigenvalues.min()
+    };
+    smallest.max(0.0).sqrt()
 }
 
 fn noise<const N: usize>() -> impl Strategy<Value = SVector<f64, N>> {
@@ -107,7 +144,9 @@ fn noise<const N: usize>() -> impl Strategy<Value = SVector<f64, N>> {
 macro_rules! round_trip {
     ($name:ident, $robot:ident, $n:literal, $pose:expr) => {
         proptest! {
-            #![proptest_config(fixed(64))]
+            // Proptest's own random seeding; failures are saved to ik_properties.proptest-regressions
+            // and replayed first.
+            #![proptest_config(ProptestConfig::with_cases(128))]
             #[test]
             fn $name(q in configuration(&robots::$robot::<f64>()), dq in noise::<$n>()) {
                 check_round_trip(&robots::$robot(), q, dq, $pose);
@@ -197,4 +236,98 @@ fn restarts_solve_random_ur5_poses() {
     let rate = success_rate(&robots::ur5(), 300);
     println!("ur5: DampedLeastSquares + 50 restarts from random seeds: {:.1} % of 300 poses", rate * 100.0);
     assert!(rate >= 0.99, "UR5 success {rate}");
+}
+
+/// Past failures of the round trip (from ik_properties.proptest-regressions, shrunk cases), kept as
+/// named tests: each is a `(q, noise)` pair on the robot it was found on.
+#[test]
+fn past_round_trip_failures() {
+    let v = |x: &[f64]| x.to_vec();
+    // Excavator, position targets (found with the fixed-seed sampler, and with random seeding).
+    for (q, dq) in [
+        (v(&[0.0, 0.0, 0.0, 0.0]), v(&[0.0, 0.0, 0.0, 0.060170292927427656])),
+        (
+            v(&[0.0, 1.8442259865026347, -0.5146353602122724, -2.848074187633012]),
+            v(&[-0.03819178350262329, 0.0, 0.0, 0.0]),
+        ),
+        (
+            v(&[-1.169072003543178, 2.375782024364309, -3.08819608805722, -0.08770127360374769]),
+            v(&[-0.023276611925393684, 0.0, 0.0, 0.0]),
+        ),
+    ] {
+        check_round_trip(&robots::excavator(), SVector::from_vec(q), SVector::from_vec(dq), false);
+    }
+    // Panda, pose targets.
+    for (q, dq) in [
+        (v(&[0.0, 0.0, 0.0, -0.0698, 0.0, 0.0, 0.0]), v(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.009684112508838296])),
+        (
+            v(&[
+                2.147075508109926,
+                -1.0488142214919982,
+                1.3669314788017028,
+                -0.4752306263869709,
+                -0.21130064991232445,
+                2.4359615653418425,
+                2.362053410863267,
+            ]),
+            v(&[0.0, 0.04806862187928114, 0.06689787685883931, 0.048426779928999054, 0.0, 0.04969646713829641, 0.0]),
+        ),
+    ] {
+        check_round_trip(&robots::panda(), SVector::from_vec(q), SVector::from_vec(dq), true);
+    }
+    // Six-joint robots: each case on every robot whose limits hold it.
+    let six = [
+        (
+            v(&[0.0, -0.2831937397342398, 0.30479999999999996, 0.0, 0.03292161002542719, 0.0]),
+            v(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.05695673489746181]),
+        ),
+        (
+            v(&[
+                0.6343070270918052,
+                1.4210199445769125,
+                -6.108537972107115,
+                -6.032127205917904,
+                -1.4273419140895955,
+                2.301723574870832,
+            ]),
+            v(&[0.034527721062177316, 0.0, -0.09829665968259921, 0.055587154682183275, 0.0, 0.0]),
+        ),
+        (
+            v(&[-2.470881035266899, -0.7255721507831157, -3.094254543592441, 0.0, 0.8612314015553771, 0.0]),
+            v(&[0.040829632697058714, -0.07681181752644307, 0.0035974597196044554, 0.0, 0.0, 0.0]),
+        ),
+        (
+            v(&[
+                1.3141316554098226,
+                3.5620582436267707,
+                0.7737469636464259,
+                2.4481997172731007,
+                -0.21389779915085927,
+                2.0428162598619135,
+            ]),
+            v(&[0.0, 0.0, 0.0, 0.0, 0.0, 0.07556231095669078]),
+        ),
+        (
+            v(&[
+                2.559251725754523,
+                0.0017196704993400758,
+                0.5446514528693843,
+                1.1333387750509178,
+                -0.011101586457889168,
+                -0.19975048023817932,
+            ]),
+            v(&[0.0, 0.0, 0.0, -0.07012116512867683, 0.0, 0.0]),
+        ),
+    ];
+    for (q, dq) in six {
+        let (q, dq) = (SVector::<f64, 6>::from_vec(q), SVector::<f64, 6>::from_vec(dq));
+        let mut tried = 0;
+        for chain in [robots::ur5(), robots::puma560(), robots::stanford()] {
+            if chain.within_limits(&q) {
+                check_round_trip(&chain, q, dq, true);
+                tried += 1;
+            }
+        }
+        assert!(tried > 0, "{q} is within no six-joint robot's limits");
+    }
 }

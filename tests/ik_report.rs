@@ -3,22 +3,13 @@
 
 use std::f64::consts::{FRAC_PI_4, TAU};
 
-use kin::ik::{IkSolver, LimitPolicy, PseudoInverse, Settings, Target, Trace};
+use kin::ik::{IkSolver, PseudoInverse, Target, Trace};
 use nalgebra::{Point3, Vector3, Vector4};
-
-fn report_solver() -> PseudoInverse {
-    PseudoInverse::default().with_settings(Settings {
-        limits: LimitPolicy::Ignore,
-        max_step: None,
-        position_tolerance: 1e-5,
-        ..Settings::default()
-    })
-}
 
 fn trace_from(seed: Vector4<f64>) -> (Trace<f64, 4>, Vector4<f64>) {
     let arm = kin::robots::excavator::<f64>();
     let mut trace = Trace::default();
-    let sol = report_solver()
+    let sol = PseudoInverse::lab_report()
         .solve_observed(&arm, &Target::PositionZeroRotation(Point3::new(-0.5, 0.0, 5.0)), &seed, &mut trace)
         .unwrap();
     (trace, sol.q)

@@ -267,11 +267,10 @@ fn link_lengths_from_a_micrometre_to_a_kilometre() {
         println!(
             "Panda scaled by {s:e}: {plain} of 30 solved unweighted, {weighted} of 30 with position weights 1/{s:e}"
         );
-        // Weighing metres against radians makes every scale the metre-scale problem.
+        // Weighing metres against radians makes every scale the metre-scale problem; unweighted, the
+        // relative cutoffs and bias, and pose steps measured in the chain's length, do the same.
         assert!(weighted >= 27, "scale {s}: {weighted} of 30 weighted");
-        if s >= 1.0 {
-            assert!(plain >= 27, "scale {s}: {plain} of 30");
-        }
+        assert!(plain >= 27, "scale {s}: {plain} of 30");
     }
 }
 
@@ -279,11 +278,8 @@ fn link_lengths_from_a_micrometre_to_a_kilometre() {
 fn f32_chains_end_finite() {
     let panda = robots::panda::<f32>();
     let panda64 = robots::panda::<f64>();
-    let solver = DampedLeastSquares::default().with_settings(Settings {
-        position_tolerance: 1e-4,
-        orientation_tolerance: 1e-4,
-        ..Settings::default()
-    });
+    // The default settings: their tolerances are floored at what f32 resolves (Settings::tolerances).
+    let solver = DampedLeastSquares::default();
     let mut solved = 0;
     let work = problems(&panda64, 50);
     for (target, seed) in &work {

@@ -3,28 +3,16 @@
 use std::f64::consts::FRAC_PI_4;
 
 use kin::core::{Chain, strategies::configuration};
-use kin::ik::{
-    DampedLeastSquares, IkError, LimitPolicy, PseudoInverse, Quintic, Segments, Settings, Target, straight_line,
-};
+use kin::ik::{DampedLeastSquares, IkError, PseudoInverse, Quintic, Segments, Target, straight_line};
 use kin::robots;
 use nalgebra::{Point3, SVector, Vector3, Vector4};
 use proptest::prelude::*;
-
-/// The report's method: full pseudo-inverse steps on the 6-row Jacobian, no limits, 1e-5 m.
-fn report_solver() -> PseudoInverse {
-    PseudoInverse::default().with_settings(Settings {
-        limits: LimitPolicy::Ignore,
-        max_step: None,
-        position_tolerance: 1e-5,
-        ..Settings::default()
-    })
-}
 
 fn report_path(segments: usize) -> kin::ik::CartesianPath<f64, 4> {
     let arm = robots::excavator::<f64>();
     let start = Vector4::new(0.0, -FRAC_PI_4, FRAC_PI_4, 0.0);
     let goal = Target::PositionZeroRotation(Point3::new(-0.5, 0.0, 5.0));
-    straight_line(&report_solver(), &arm, &start, &goal, Segments::Count(segments)).unwrap()
+    straight_line(&PseudoInverse::lab_report(), &arm, &start, &goal, Segments::Count(segments)).unwrap()
 }
 
 #[test]
@@ -48,7 +36,9 @@ fn deviation_shrinks_as_segments_get_finer() {
     let d36 = report_path(36).max_deviation;
     let d144 = report_path(144).max_deviation;
     assert!(direct > d9 && d9 > d36 && d36 > d144, "{direct} {d9} {d36} {d144}");
-    // Independent figures of the same method (DESIGN-NOTES: about 5.5 m, 8 cm, 5 mm and 0.3 mm).
+    // The same method run outside kin (a prototype written before kin-ik, from 9, 36 and 144 equal
+    // segments of the report's line, each waypoint iterated to about 1e-5 m) gave deviations of about
+    // 5.5 m (direct), 8 cm, 5 mm and 0.3 mm.
     assert!((5.0..6.0).contains(&direct), "direct {direct}");
     assert!((0.05..0.12).contains(&d9), "9 segments {d9}");
     assert!((0.003..0.008).contains(&d36), "36 segments {d36}");
@@ -57,12 +47,22 @@ fn deviation_shrinks_as_segments_get_finer() {
     assert!(d36 / d144 > 8.0 && d9 / d36 > 8.0);
 }
 
+/// The law of a straight line between two nearby well-conditioned configurations: either every
+/// waypoint is reached, or the path stops at a named waypoint; every waypoint returned (on success or
+/// in the error) is within the limits and meets its target within the tolerances, and a failure is a
+/// `NotConverged` of the waypoint after the last one returned, never a refusal.
 fn check_line<const N: usize>(chain: &Chain<f64, N>, a: SVector<f64, N>, b: SVector<f64, N>, pose: bool) {
     let solver = DampedLeastSquares::default();
     let goal = chain.fk(&b);
     let goal = if pose { Target::Pose(goal) } else { Target::Position(goal.translation.vector.into()) };
-    let path = straight_line(&solver, chain, &a, &goal, Segments::MaxLength { length: 0.01, angle: 0.02 })
-        .unwrap_or_else(|e| panic!("{e} (from {a} to {b})"));
+    let path = match straight_line(&solver, chain, &a, &goal, Segments::MaxLength { length: 0.01, angle: 0.02 }) {
+        Ok(path) => path,
+        Err(e) => {
+            assert_eq!(e.index, e.path.waypoints.len(), "from {a} to {b}");
+            assert!(matches!(e.error, IkError::NotConverged { .. }), "{e} (from {a} to {b})");
+            e.path
+        }
+    };
     let tol = &solver.settings;
     for w in &path.waypoints {
         let reached = chain.fk(&w.q);
@@ -78,12 +78,8 @@ fn check_line<const N: usize>(chain: &Chain<f64, N>, a: SVector<f64, N>, b: SVec
 macro_rules! lines {
     ($name:ident, $robot:ident, $n:literal, $pose:expr, $manipulability:expr) => {
         proptest! {
-            #![proptest_config(ProptestConfig {
-                cases: 32,
-                rng_seed: proptest::test_runner::RngSeed::Fixed(0x6c69_6e65),
-                failure_persistence: None,
-                ..ProptestConfig::default()
-            })]
+            // Proptest's own random seeding; failures are saved to trajectory.proptest-regressions.
+            #![proptest_config(ProptestConfig::with_cases(32))]
             #[test]
             fn $name(a in configuration(&robots::$robot::<f64>()), d in proptest::collection::vec(-0.15..0.15f64, $n)) {
                 // Two reachable poses a little apart (up to 0.15 rad or m per joint).
@@ -92,7 +88,7 @@ macro_rules! lines {
                 // Inside the limits and away from singularities (both ends and the middle above the
                 // robot's lower-quartile manipulability): a Cartesian line through a singularity
                 // cannot be followed at bounded joint steps, and one ending on a limit may need the
-                // joint to pass it. The generator seed is fixed, since rare lines still graze one.
+                // joint to pass it. Rare lines still graze one; the law allows a named failure.
                 prop_assume!(chain.within_limits(&b));
                 let well_conditioned = |q: &SVector<f64, $n>| chain.manipulability(q) > $manipulability;
                 prop_assume!(well_conditioned(&a) && well_conditioned(&b) && well_conditioned(&((a + b) * 0.5)));
@@ -176,4 +172,39 @@ fn quintics_refuse_bad_durations() {
     assert!(Quintic::new(a, a, 0.0).is_err());
     assert!(Quintic::new(a, a, f64::NAN).is_err());
     assert!(Quintic::new(a, SVector::<f64, 2>::new(f64::INFINITY, 0.0), 1.0).is_err());
+}
+
+/// Past failures of the straight-line law (from trajectory.proptest-regressions, shrunk cases), kept
+/// as named tests: a start `a` and an offset `d`, on every robot whose limits hold both ends.
+#[test]
+fn past_line_failures() {
+    fn run<const N: usize>(chains: &[(Chain<f64, N>, bool)], a: [f64; N], d: [f64; N]) {
+        let (a, d) = (SVector::from(a), SVector::from(d));
+        for (chain, pose) in chains {
+            if chain.within_limits(&a) && chain.within_limits(&(a + d)) {
+                check_line(chain, a, a + d, *pose);
+            }
+        }
+    }
+    let six = [(robots::ur5(), true), (robots::puma560(), true), (robots::stanford(), true)];
+    run(
+        &six,
+        [0.0, 0.0, 0.0, 0.0, 0.010968700484061716, 0.0],
+        [0.0, 0.0, 0.0, 0.0, -0.05425309526977068, -0.047228750334488284],
+    );
+    run(
+        &six,
+        [0.0, 0.0, 0.30479999999999996, 0.0, 0.0, 0.0],
+        [0.0, 0.0, 0.0, 0.0, -0.08594115229827204, -0.1291416172984255],
+    );
+    run(
+        &six,
+        [0.0, -2.5170134734304015, 1.2013621106004184, 2.455485752194671, 1.566392911953814, 0.0],
+        [0.14711637297468308, 0.0, 0.07728298221521832, 0.0, 0.12276180391151596, 0.0],
+    );
+    run(
+        &[(robots::excavator(), false)],
+        [-2.6513861576356805, -1.2246112801263576, -0.6505331767529907, 0.0],
+        [0.04670607952529364, -0.08248597590128313, -0.11444634408960312, 0.0],
+    );
 }

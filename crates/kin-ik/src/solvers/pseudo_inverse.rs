@@ -52,6 +52,31 @@ impl Default for PseudoInverse {
     }
 }
 
+impl PseudoInverse {
+    /// The lab report's method: full Newton steps (`max_step: None`), joint limits ignored, converged
+    /// at 1e-5 m; solve a [`Target::PositionZeroRotation`](crate::Target::PositionZeroRotation) with
+    /// it to reproduce the report's iterations (docs/excavator.md).
+    ///
+    /// ```
+    /// use kin_ik::{IkSolver, PseudoInverse, Target};
+    /// use nalgebra::{Point3, Vector4};
+    ///
+    /// let arm = kin_robots::excavator::<f64>();
+    /// let q0 = Vector4::new(0.0, -std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_4, 0.0);
+    /// let sol = PseudoInverse::lab_report().solve(&arm, &Target::PositionZeroRotation(Point3::new(-0.5, 0.0, 5.0)), &q0)?;
+    /// assert_eq!(sol.iterations, 7); // the report's table: 8 rows, the first the guess
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn lab_report() -> Self {
+        PseudoInverse::default().with_settings(Settings {
+            limits: crate::LimitPolicy::Ignore,
+            max_step: None,
+            position_tolerance: 1e-5,
+            ..Settings::default()
+        })
+    }
+}
+
 impl StepRule for PseudoInverse {
     fn validate(&self) -> Result<(), &'static str> {
         if !(self.step_scale.is_finite() && self.step_scale > 0.0 && self.step_scale <= 1.0) {
