@@ -126,7 +126,8 @@ fn build<T: RealField + Copy, const N: usize>(
             }
         }
     }
-    let given: Vec<SVector<T, N>> = configs.iter().map(|q| SVector::from_fn(|i, _| c(q[i].0))).collect();
+    let given: Vec<SVector<T, N>> =
+        configs.iter().map(|q| SVector::from_fn(|i, _| nalgebra::convert::<f64, T>(q[i].0))).collect();
     for q in checks::configurations(&chain, &given) {
         checks::kinematics(&chain, &q);
     }

@@ -382,8 +382,10 @@ pub fn solve<const N: usize>(
             );
             // The reported errors are the physical ones, over the rows the target uses.
             let (pp, pr) = physical_errors(chain, target, &sol.q);
+            // (A target at 1e308 with a tiny weight has an overflowing, infinite physical error.)
+            let agree = |a: f64, b: f64| a == b || (a - b).abs() <= 1e-9 * (1.0 + b);
             assert!(
-                (sol.position_error - pp).abs() <= 1e-9 * (1.0 + pp) && (sol.orientation_error - pr).abs() <= 1e-9 * (1.0 + pr),
+                agree(sol.position_error, pp) && agree(sol.orientation_error, pr),
                 "reported errors {:e} m, {:e} rad; recomputed {pp:e}, {pr:e}",
                 sol.position_error,
                 sol.orientation_error

@@ -65,7 +65,9 @@ fn solver<const N: usize>(u: &mut Unstructured<'_>, settings: Settings) -> Resul
     Ok(match kind {
         0 => {
             let (step_scale, singular_value_cutoff) = (usually(u, 1.0)?, usually(u, 1e-6)?);
-            let valid = step_scale.is_finite() && step_scale > 0.0 && step_scale <= 1.0
+            let valid = step_scale.is_finite()
+                && step_scale > 0.0
+                && step_scale <= 1.0
                 && finite_non_negative(singular_value_cutoff);
             (Box::new(PseudoInverse { settings, step_scale, singular_value_cutoff }), valid)
         }
