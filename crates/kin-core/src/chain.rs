@@ -25,16 +25,17 @@ use crate::{Joint, JointKind, KinError, Limits, SplitMix64};
 /// - Limits and size: [`Chain::within_limits`], [`Chain::clamp_to_limits`], [`Chain::reach_bound`].
 ///
 /// ```
-/// use kin_core::{Chain, Joint};
+/// use kin_core::{Chain, Dh, Joint, JointKind::Revolute};
 /// use nalgebra::{Point3, SVector, Translation3};
 /// use std::f64::consts::{FRAC_PI_2, FRAC_PI_4, PI};
 ///
-/// // The lab report's excavator.
+/// // The lab report's excavator: rows (a_{i-1}, alpha_{i-1}, d_i, theta_i).
+/// let row = |a, alpha, d| Joint::from_dh(Dh { a, alpha, d, theta: 0.0 }, Revolute);
 /// let chain: Chain<f64, 4> = Chain::new([
-///     Joint::revolute(0.0, 0.0, 1.0, 0.0),
-///     Joint::revolute(-0.3, FRAC_PI_2, 0.0, 0.0),
-///     Joint::revolute(-3.0, 0.0, 0.0, 0.0),
-///     Joint::revolute(-2.0, 0.0, 0.0, 0.0),
+///     row(0.0, 0.0, 1.0),
+///     row(-0.3, FRAC_PI_2, 0.0),
+///     row(-3.0, 0.0, 0.0),
+///     row(-2.0, 0.0, 0.0),
 /// ])?
 /// .with_tool(Translation3::new(-0.5, 0.0, 0.0).into());
 ///

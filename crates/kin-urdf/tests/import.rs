@@ -2,6 +2,7 @@
 
 use std::f64::consts::PI;
 
+use kin_core::strategies::configuration;
 use kin_core::{Chain, JointKind, Limits};
 use kin_urdf::{Urdf, UrdfError};
 use nalgebra::{Isometry3, SVector};
@@ -207,27 +208,11 @@ fn path_queries() {
     assert!(matches!(path.link_poses(&[0.0; 5]), Err(UrdfError::JointCount { found: 6, .. })));
 }
 
-fn q_strategy<const N: usize>(chain: &Chain<f64, N>) -> impl Strategy<Value = SVector<f64, N>> + use<N> {
-    let ranges: Vec<(f64, f64)> = chain
-        .joints()
-        .iter()
-        .map(|j| match j.limits() {
-            Limits::Bounded { lower, upper } => (lower, upper),
-            Limits::Continuous => (-PI, PI),
-        })
-        .collect();
-    ranges
-        .into_iter()
-        .map(|(lo, hi)| lo..=hi)
-        .collect::<Vec<_>>()
-        .prop_map(|v| SVector::<f64, N>::from_column_slice(&v))
-}
-
 proptest! {
     /// Two independent descriptions of one robot: the Panda URDF to its flange, and Franka's published
     /// modified-DH table in kin-robots.
     #[test]
-    fn panda_urdf_equals_kin_robots_panda(q in q_strategy(&kin_robots::panda::<f64>())) {
+    fn panda_urdf_equals_kin_robots_panda(q in configuration(&kin_robots::panda::<f64>())) {
         let urdf: Chain<f64, 7> = kin_urdf::load_chain(&data("panda.urdf"), "panda_link0", "panda_link8").unwrap();
         let published = kin_robots::panda::<f64>();
         let error = max_diff(&urdf.fk(&q), &published.fk(&q));
