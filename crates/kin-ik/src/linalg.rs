@@ -31,6 +31,13 @@ pub(crate) const MAX_SWEEPS: usize = 24;
 /// `symmetric_eigen`, which has no iteration cap and returned `inf` and NaN on a finite `f32` Gram
 /// matrix: finding F2 in docs/reliability.md). NaN input gives NaN output, after the same bounded work.
 pub(crate) fn symmetric_eigen<T: RealField + Copy>(m: &Matrix6<T>) -> (Vector6<T>, Matrix6<T>) {
+    let (values, vectors, _) = symmetric_eigen_sweeps(m);
+    (values, vectors)
+}
+
+/// [`symmetric_eigen`], and the number of sweeps it made.
+fn symmetric_eigen_sweeps<T: RealField + Copy>(m: &Matrix6<T>) -> (Vector6<T>, Matrix6<T>, usize) {
+    let mut sweeps = 0;
     let mut a = [[T::zero(); 6]; 6];
     let mut scale = T::zero();
     let mut finite = true;
@@ -47,7 +54,7 @@ pub(crate) fn symmetric_eigen<T: RealField + Copy>(m: &Matrix6<T>) -> (Vector6<T
     if !finite {
         // NaN or infinite input: say so (NaN eigenvalues), rather than return a pretend decomposition.
         let nan = T::zero() / T::zero();
-        return (Vector6::repeat(nan), v * nan);
+        return (Vector6::repeat(nan), v * nan, 0);
     }
     if scale > T::zero() {
         // Work on the matrix divided by its largest entry: no squares overflow or underflow.
@@ -57,25 +64,26 @@ pub(crate) fn symmetric_eigen<T: RealField + Copy>(m: &Matrix6<T>) -> (Vector6<T
                 *x *= inv;
             }
         }
+        // The matrix's largest entry is now 1, so an off-diagonal entry below eps is below the
+        // rounding of every entry: rotating it away changes nothing the result can resolve (the
+        // decomposition is accurate to eps times the largest eigenvalue, as a backward-stable one is).
         let eps = T::default_epsilon();
         for _ in 0..MAX_SWEEPS {
-            let mut off = T::zero();
-            let mut all = T::zero();
-            for i in 0..6 {
-                for j in 0..6 {
-                    let x2 = a[i][j] * a[i][j];
-                    all += x2;
-                    if i != j {
-                        off += x2;
-                    }
-                }
-            }
-            if off <= eps * eps * all {
-                break;
-            }
+            let mut largest = T::zero();
             for p in 0..5 {
                 for q in p + 1..6 {
-                    rotate(&mut a, &mut v, p, q);
+                    largest = largest.max(a[p][q].abs());
+                }
+            }
+            if largest <= eps {
+                break;
+            }
+            sweeps += 1;
+            for p in 0..5 {
+                for q in p + 1..6 {
+                    if a[p][q].abs() > eps {
+                        rotate(&mut a, &mut v, p, q);
+                    }
                 }
             }
         }
@@ -85,7 +93,7 @@ pub(crate) fn symmetric_eigen<T: RealField + Copy>(m: &Matrix6<T>) -> (Vector6<T
             }
         }
     }
-    (Vector6::from_fn(|i, _| a[i][i]), v)
+    (Vector6::from_fn(|i, _| a[i][i]), v, sweeps)
 }
 
 /// One Jacobi rotation in the plane `(p, q)`: `a <- J^T a J` with `a[p][q]` zeroed, `v <- v J`.
@@ -413,6 +421,20 @@ mod tests {
                 assert!((a - b).abs() <= 1e-13 * size, "seed {seed}: {ours:?} vs {theirs:?}");
             }
         }
+    }
+
+    #[test]
+    fn jacobi_converges_in_a_few_sweeps() {
+        let mut worst = (0, 0);
+        for seed in 0..500 {
+            let mut rng = kin_core::SplitMix64::new(seed);
+            let j = SMatrix::<f64, 6, 7>::from_fn(|_, _| rng.next_f64() * 2.0 - 1.0);
+            let j32 = j.map(|x| x as f32);
+            worst.0 = worst.0.max(symmetric_eigen_sweeps(&(j * j.transpose())).2);
+            worst.1 = worst.1.max(symmetric_eigen_sweeps(&(j32 * j32.transpose())).2);
+        }
+        // Quadratic convergence: far below the cap in both precisions.
+        assert!(worst.0 <= 8 && worst.1 <= 8, "sweeps: {worst:?} (cap {MAX_SWEEPS})");
     }
 
     #[test]
