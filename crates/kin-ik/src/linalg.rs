@@ -105,23 +105,30 @@ fn rotate<T: RealField + Copy>(a: &mut [[T; 6]; 6], v: &mut Matrix6<T>, p: usize
     }
     // The symmetric Schur decomposition of [[a_pp, a_pq], [a_pq, a_qq]]: t = tan(angle), the smaller root.
     let tau = (a[q][q] - a[p][p]) / (apq + apq);
-    let t = if tau >= T::zero() {
-        T::one() / (tau + tau.hypot(T::one()))
-    } else {
-        -T::one() / (-tau + tau.hypot(T::one()))
-    };
-    let c = T::one() / t.hypot(T::one());
+    let big = tau.abs();
+    // t = sign(tau) / (|tau| + sqrt(1 + tau^2)); past 1/sqrt(eps), sqrt(1 + tau^2) is |tau| to rounding
+    // (and tau^2 could overflow), so t = 1 / (2 tau) there. Square roots, not `hypot`, which costs
+    // several times more and ran in every rotation.
+    let root = if big * big * T::default_epsilon() > T::one() { big } else { (T::one() + tau * tau).sqrt() };
+    let t = if tau >= T::zero() { T::one() / (big + root) } else { -T::one() / (big + root) };
+    let c = T::one() / (T::one() + t * t).sqrt();
     let s = t * c;
+    // J^T a J, using the symmetry: rows and columns p and q off the 2x2 block, then the block itself
+    // (Golub and Van Loan's update: a_pp - t a_pq, a_qq + t a_pq, and a_pq = 0).
     for k in 0..6 {
-        let (akp, akq) = (a[k][p], a[k][q]);
-        a[k][p] = c * akp - s * akq;
-        a[k][q] = s * akp + c * akq;
+        if k != p && k != q {
+            let (akp, akq) = (a[k][p], a[k][q]);
+            let (kp, kq) = (c * akp - s * akq, s * akp + c * akq);
+            a[k][p] = kp;
+            a[p][k] = kp;
+            a[k][q] = kq;
+            a[q][k] = kq;
+        }
     }
-    for k in 0..6 {
-        let (apk, aqk) = (a[p][k], a[q][k]);
-        a[p][k] = c * apk - s * aqk;
-        a[q][k] = s * apk + c * aqk;
-    }
+    a[p][p] -= t * apq;
+    a[q][q] += t * apq;
+    a[p][q] = T::zero();
+    a[q][p] = T::zero();
     for k in 0..6 {
         let (vkp, vkq) = (v[(k, p)], v[(k, q)]);
         v[(k, p)] = c * vkp - s * vkq;
