@@ -272,12 +272,19 @@ struct Point<T, const N: usize> {
     cost: T,
 }
 
-/// The chain's length scale for [`Target::Pose`]: the sum of its rows' `|a| + |d|` and its tool's
-/// offset (a prismatic joint's travel not counted), or 1 for a chain of no length.
+/// The chain's unit of length for [`Target::Pose`]: the power of ten nearest its length (the sum of
+/// its rows' `|a| + |d|` and its tool's offset, a prismatic joint's travel not counted), or 1 for a
+/// chain of no length. A power of ten, so that an arm between about 0.3 m and 3 m is stepped in metres
+/// exactly as before this scaling existed, and the same arm in millimetres or in hundreds of metres
+/// takes exactly the steps it takes in metres.
 fn length_scale<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>) -> T {
     let rows = chain.joints().iter().fold(T::zero(), |s, j| s + j.a().abs() + j.d().abs());
     let length = rows + chain.tool().translation.vector.norm();
-    if length > T::zero() && length.is_finite() { length } else { T::one() }
+    if !(length > T::zero() && length.is_finite()) {
+        return T::one();
+    }
+    let unit = nalgebra::convert::<f64, T>(10.0).powf(length.log10().round());
+    if unit > T::zero() && unit.is_finite() { unit } else { T::one() }
 }
 
 /// What one solve evaluates at every iterate: the chain, the prepared target and the weights.
@@ -287,8 +294,8 @@ struct Task<'a, T: RealField + Copy, const N: usize> {
     /// The target's own weights: what convergence and the reported errors are judged by.
     w: Vector6<T>,
     /// The weights the steps are computed with: `w`, except that a [`Target::Pose`] measures position
-    /// in units of the chain's length (rows 0..3 weighted 1 / [`length_scale`]), so that metres and
-    /// radians weigh alike for an arm of any size. The solutions are the same (a pose is met or
+    /// in the chain's unit of length (rows 0..3 weighted 1 / [`length_scale`], a power of ten), so that
+    /// metres and radians weigh alike for an arm of any size. The solutions are the same (a pose is met or
     /// not); the path to them no longer depends on the unit of length.
     step_w: Vector6<T>,
     /// Every step weight is 1: the weighting can be skipped.
