@@ -10,6 +10,7 @@ mod error;
 mod jacobian;
 mod joint;
 mod kinematics;
+mod random;
 #[cfg(feature = "serde")]
 pub mod robot_file;
 #[cfg(feature = "proptest-support")]
@@ -19,7 +20,8 @@ pub use chain::Chain;
 #[cfg(feature = "std")]
 pub use dyn_chain::{DynChain, MAX_DOF};
 pub use error::KinError;
-pub use joint::{Joint, JointKind, Limits};
+pub use joint::{Dh, Joint, JointKind, Limits};
+pub use random::SplitMix64;
 
 /// The nalgebra version kin-core is built on, re-exported so users name the same types.
 pub use nalgebra;

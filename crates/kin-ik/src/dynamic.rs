@@ -36,6 +36,8 @@ pub struct DynSolution<T> {
     pub position_error: T,
     /// As [`Solution::orientation_error`].
     pub orientation_error: T,
+    /// As [`Solution::cost`].
+    pub cost: T,
     /// As [`Solution::iterations`].
     pub iterations: usize,
     /// As [`Solution::total_iterations`].
@@ -63,6 +65,7 @@ impl<T: RealField + Copy, const N: usize> From<&Solution<T, N>> for DynSolution<
             pose: s.pose,
             position_error: s.position_error,
             orientation_error: s.orientation_error,
+            cost: s.cost,
             iterations: s.iterations,
             total_iterations: s.total_iterations,
             restarts: s.restarts,
@@ -72,8 +75,8 @@ impl<T: RealField + Copy, const N: usize> From<&Solution<T, N>> for DynSolution<
 
 impl<T: RealField + Copy> PartialEq for DynSolution<T> {
     fn eq(&self, o: &Self) -> bool {
-        (self.q(), self.pose, self.position_error, self.orientation_error)
-            == (o.q(), o.pose, o.position_error, o.orientation_error)
+        (self.q(), self.pose, self.position_error, self.orientation_error, self.cost)
+            == (o.q(), o.pose, o.position_error, o.orientation_error, o.cost)
             && (self.iterations, self.total_iterations, self.restarts) == (o.iterations, o.total_iterations, o.restarts)
     }
 }
