@@ -3,16 +3,19 @@
 #![forbid(unsafe_code)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
+mod batch;
 mod chain;
 mod error;
 mod jacobian;
 mod joint;
 mod kinematics;
+mod lanes;
 #[cfg(feature = "serde")]
 pub mod robot_file;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
 
+pub use batch::batch_instruction_set;
 pub use chain::Chain;
 pub use error::KinError;
 pub use joint::{Joint, JointKind, Limits};
