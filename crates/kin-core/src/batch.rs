@@ -108,6 +108,12 @@ struct Frame<F, const W: usize> {
 }
 
 impl<F: LaneFloat, const W: usize> Frame<F, W> {
+    /// The rotation times a constant vector.
+    #[inline(always)]
+    fn rotate(&self, c: [F; 3]) -> V3<F, W> {
+        self.x.scale_c(c[0]).add(self.y.scale_c(c[1])).add(self.z.scale_c(c[2]))
+    }
+
     /// The pose of lane `l` as an isometry.
     #[inline(always)]
     fn isometry<T: RealField + Copy>(&self, l: usize) -> IsometryMatrix3<T> {
@@ -122,18 +128,17 @@ impl<F: LaneFloat, const W: usize> Frame<F, W> {
     }
 }
 
-/// The same walk as the scalar `Chain::walk`, on `W` configurations: calls `visit(i, frame)` with
-/// frame {i+1} and returns the tool frame.
+/// The same walk as the scalar `Chain::walk`, on `W` configurations: returns frame {N}, and with
+/// `RECORD` stores the axis `z[i]` and origin `o[i]` of every frame {i+1}. (No closures here or in
+/// the other hot functions: a closure is compiled with the target features of the function that
+/// defines it, so one that LLVM declines to inline would run without the clone's instructions.)
 #[inline(always)]
-fn walk<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize>(
+fn walk<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize, const RECORD: bool>(
     p: &Params<F, N>,
     qs: &[SVector<T, N>; W],
-    mut visit: impl FnMut(usize, &Frame<F, W>),
+    z: &mut [V3<F, W>; N],
+    o: &mut [V3<F, W>; N],
 ) -> Frame<F, W> {
-    let scalar = |x: F| {
-        let (s, c) = x.to_real::<T>().sin_cos();
-        (F::from_real(s), F::from_real(c))
-    };
     let mut f = Frame {
         x: V3::splat(p.base_r[0]),
         y: V3::splat(p.base_r[1]),
@@ -150,7 +155,7 @@ fn walk<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize>(
         } else {
             (L::splat(p.theta[i]), L::splat(p.d[i]) + q)
         };
-        let (st, ct) = sin_cos(theta, scalar);
+        let (st, ct) = sin_cos::<T, F, W>(theta);
         let (ca, sa) = (p.ca[i], p.sa[i]);
         let u = f.y.scale_c(ca).add(f.z.scale_c(sa));
         let w = f.z.scale_c(ca).sub(f.y.scale_c(sa));
@@ -160,7 +165,10 @@ fn walk<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize>(
             z: w,
             p: f.p.add(f.x.scale_c(p.a[i])).add(w.scale(d)),
         };
-        visit(i, &f);
+        if RECORD {
+            z[i] = f.z;
+            o[i] = f.p;
+        }
     }
     f
 }
@@ -168,8 +176,12 @@ fn walk<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize>(
 /// `last * tool`, lane by lane.
 #[inline(always)]
 fn tool_frame<F: LaneFloat, const N: usize, const W: usize>(p: &Params<F, N>, f: &Frame<F, W>) -> Frame<F, W> {
-    let rot = |c: [F; 3]| f.x.scale_c(c[0]).add(f.y.scale_c(c[1])).add(f.z.scale_c(c[2]));
-    Frame { x: rot(p.tool_r[0]), y: rot(p.tool_r[1]), z: rot(p.tool_r[2]), p: f.p.add(rot(p.tool_p)) }
+    Frame {
+        x: f.rotate(p.tool_r[0]),
+        y: f.rotate(p.tool_r[1]),
+        z: f.rotate(p.tool_r[2]),
+        p: f.p.add(f.rotate(p.tool_p)),
+    }
 }
 
 #[inline(always)]
@@ -178,7 +190,10 @@ fn fk_chunk<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize>(
     qs: &[SVector<T, N>; W],
     out: &mut [IsometryMatrix3<T>; W],
 ) {
-    let tool = tool_frame(p, &walk(p, qs, |_, _| {}));
+    let zero = L::splat(F::ZERO);
+    let mut unused = [V3 { x: zero, y: zero, z: zero }; N];
+    let mut unused_too = unused;
+    let tool = tool_frame(p, &walk::<T, F, N, W, false>(p, qs, &mut unused, &mut unused_too));
     for (l, o) in out.iter_mut().enumerate() {
         *o = tool.isometry(l);
     }
@@ -194,10 +209,7 @@ fn jacobian_chunk<T: RealField + Copy, F: LaneFloat, const N: usize, const W: us
     let zero = L::splat(F::ZERO);
     let mut z = [V3 { x: zero, y: zero, z: zero }; N];
     let mut o = z;
-    let last = walk(p, qs, |i, f| {
-        z[i] = f.z;
-        o[i] = f.p;
-    });
+    let last = walk::<T, F, N, W, true>(p, qs, &mut z, &mut o);
     let tool = tool_frame(p, &last);
     if let Some(poses) = poses {
         for (l, pose) in poses.iter_mut().enumerate() {
@@ -221,29 +233,12 @@ fn jacobian_chunk<T: RealField + Copy, F: LaneFloat, const N: usize, const W: us
     }
 }
 
-/// Runs `chunk` on every full chunk of `W` configurations and on the zero-padded rest.
+/// Pads the last, partial chunk of configurations with zeros.
 #[inline(always)]
-fn for_chunks<T: RealField + Copy, O: Copy, const N: usize, const W: usize>(
-    qs: &[SVector<T, N>],
-    out: &mut [O],
-    fill: O,
-    mut chunk: impl FnMut(&[SVector<T, N>; W], &mut [O; W]),
-) {
-    let mut q_chunks = qs.chunks_exact(W);
-    let mut o_chunks = out.chunks_exact_mut(W);
-    for (q, o) in (&mut q_chunks).zip(&mut o_chunks) {
-        if let (Ok(q), Ok(o)) = (<&[SVector<T, N>; W]>::try_from(q), <&mut [O; W]>::try_from(o)) {
-            chunk(q, o);
-        }
-    }
-    let (q_rest, o_rest) = (q_chunks.remainder(), o_chunks.into_remainder());
-    if !q_rest.is_empty() {
-        let mut q = [SVector::<T, N>::zeros(); W];
-        q[..q_rest.len()].copy_from_slice(q_rest);
-        let mut o = [fill; W];
-        chunk(&q, &mut o);
-        o_rest.copy_from_slice(&o[..o_rest.len()]);
-    }
+fn padded<T: RealField + Copy, const N: usize, const W: usize>(rest: &[SVector<T, N>]) -> [SVector<T, N>; W] {
+    let mut q = [SVector::<T, N>::zeros(); W];
+    q[..rest.len()].copy_from_slice(rest);
+    q
 }
 
 #[inline(always)]
@@ -252,43 +247,51 @@ fn fk_lanes<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize>(
     qs: &[SVector<T, N>],
     out: &mut [IsometryMatrix3<T>],
 ) {
-    for_chunks::<T, _, N, W>(qs, out, IsometryMatrix3::identity(), |q, o| fk_chunk(p, q, o));
+    let mut q_chunks = qs.chunks_exact(W);
+    let mut o_chunks = out.chunks_exact_mut(W);
+    for (q, o) in (&mut q_chunks).zip(&mut o_chunks) {
+        if let (Ok(q), Ok(o)) = (<&[SVector<T, N>; W]>::try_from(q), <&mut [IsometryMatrix3<T>; W]>::try_from(o)) {
+            fk_chunk(p, q, o);
+        }
+    }
+    let (q_rest, o_rest) = (q_chunks.remainder(), o_chunks.into_remainder());
+    if !q_rest.is_empty() {
+        let mut o = [IsometryMatrix3::identity(); W];
+        fk_chunk(p, &padded(q_rest), &mut o);
+        o_rest.copy_from_slice(&o[..o_rest.len()]);
+    }
 }
 
 #[inline(always)]
 fn jacobian_lanes<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize>(
     p: &Params<F, N>,
     qs: &[SVector<T, N>],
-    poses: Option<&mut [IsometryMatrix3<T>]>,
+    mut poses: Option<&mut [IsometryMatrix3<T>]>,
     out: &mut [SMatrix<T, 6, N>],
 ) {
-    match poses {
-        None => for_chunks::<T, _, N, W>(qs, out, SMatrix::zeros(), |q, o| jacobian_chunk(p, q, None, o)),
-        Some(poses) => {
-            // Pair the two outputs so that one pass fills both.
-            let mut q_chunks = qs.chunks_exact(W);
-            let mut p_chunks = poses.chunks_exact_mut(W);
-            let mut j_chunks = out.chunks_exact_mut(W);
-            for ((q, pc), jc) in (&mut q_chunks).zip(&mut p_chunks).zip(&mut j_chunks) {
-                if let (Ok(q), Ok(pc), Ok(jc)) = (
-                    <&[SVector<T, N>; W]>::try_from(q),
-                    <&mut [IsometryMatrix3<T>; W]>::try_from(pc),
-                    <&mut [SMatrix<T, 6, N>; W]>::try_from(jc),
-                ) {
-                    jacobian_chunk(p, q, Some(pc), jc);
+    let full = qs.len() / W * W;
+    let mut pc = [IsometryMatrix3::identity(); W];
+    for start in (0..full).step_by(W) {
+        let q = <&[SVector<T, N>; W]>::try_from(&qs[start..start + W]);
+        let jc = <&mut [SMatrix<T, 6, N>; W]>::try_from(&mut out[start..start + W]);
+        if let (Ok(q), Ok(jc)) = (q, jc) {
+            match poses.as_deref_mut() {
+                Some(poses) => {
+                    if let Ok(pc) = <&mut [IsometryMatrix3<T>; W]>::try_from(&mut poses[start..start + W]) {
+                        jacobian_chunk(p, q, Some(pc), jc);
+                    }
                 }
+                None => jacobian_chunk(p, q, None, jc),
             }
-            let q_rest = q_chunks.remainder();
-            if !q_rest.is_empty() {
-                let mut q = [SVector::<T, N>::zeros(); W];
-                q[..q_rest.len()].copy_from_slice(q_rest);
-                let mut pc = [IsometryMatrix3::identity(); W];
-                let mut jc = [SMatrix::zeros(); W];
-                jacobian_chunk(p, &q, Some(&mut pc), &mut jc);
-                let (p_rest, j_rest) = (p_chunks.into_remainder(), j_chunks.into_remainder());
-                p_rest.copy_from_slice(&pc[..p_rest.len()]);
-                j_rest.copy_from_slice(&jc[..j_rest.len()]);
-            }
+        }
+    }
+    let rest = qs.len() - full;
+    if rest > 0 {
+        let mut jc = [SMatrix::zeros(); W];
+        jacobian_chunk(p, &padded(&qs[full..]), Some(&mut pc), &mut jc);
+        out[full..].copy_from_slice(&jc[..rest]);
+        if let Some(poses) = poses {
+            poses[full..].copy_from_slice(&pc[..rest]);
         }
     }
 }

@@ -139,30 +139,12 @@ impl<F: LaneFloat, const W: usize> L<F, W> {
         L([v; W])
     }
 
+    /// `if mask[l] { a } else { b }`, lane by lane.
     #[inline(always)]
-    pub fn map(self, f: impl Fn(F) -> F) -> Self {
-        let mut r = self.0;
-        for v in r.iter_mut() {
-            *v = f(*v);
-        }
-        L(r)
-    }
-
-    #[inline(always)]
-    fn zip(self, o: Self, f: impl Fn(F, F) -> F) -> Self {
-        let mut r = self.0;
-        for l in 0..W {
-            r[l] = f(self.0[l], o.0[l]);
-        }
-        L(r)
-    }
-
-    /// `if c(self) { a } else { b }`, lane by lane.
-    #[inline(always)]
-    fn select(self, c: impl Fn(F) -> bool, a: Self, b: Self) -> Self {
+    fn select(mask: [bool; W], a: Self, b: Self) -> Self {
         let mut r = b.0;
         for l in 0..W {
-            if c(self.0[l]) {
+            if mask[l] {
                 r[l] = a.0[l];
             }
         }
@@ -180,36 +162,39 @@ impl<F: LaneFloat, const W: usize> L<F, W> {
     }
 }
 
-impl<F: LaneFloat, const W: usize> Add for L<F, W> {
-    type Output = Self;
-    #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        self.zip(o, |a, b| a + b)
-    }
+// The operators are explicit loops, not closures: a closure is compiled with its defining
+// function's target features (none), so one that LLVM declines to inline would run without the
+// clone's vector instructions.
+macro_rules! lane_op {
+    ($tr:ident, $f:ident, $op:tt) => {
+        impl<F: LaneFloat, const W: usize> $tr for L<F, W> {
+            type Output = Self;
+            #[inline(always)]
+            fn $f(self, o: Self) -> Self {
+                let mut r = self.0;
+                for l in 0..W {
+                    r[l] = self.0[l] $op o.0[l];
+                }
+                L(r)
+            }
+        }
+    };
 }
 
-impl<F: LaneFloat, const W: usize> Sub for L<F, W> {
-    type Output = Self;
-    #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        self.zip(o, |a, b| a - b)
-    }
-}
-
-impl<F: LaneFloat, const W: usize> Mul for L<F, W> {
-    type Output = Self;
-    #[inline(always)]
-    fn mul(self, o: Self) -> Self {
-        self.zip(o, |a, b| a * b)
-    }
-}
+lane_op!(Add, add, +);
+lane_op!(Sub, sub, -);
+lane_op!(Mul, mul, *);
 
 /// Lanes times one value (a chain constant).
 impl<F: LaneFloat, const W: usize> Mul<F> for L<F, W> {
     type Output = Self;
     #[inline(always)]
     fn mul(self, s: F) -> Self {
-        self.map(|a| a * s)
+        let mut r = self.0;
+        for v in r.iter_mut() {
+            *v = *v * s;
+        }
+        L(r)
     }
 }
 
@@ -217,14 +202,22 @@ impl<F: LaneFloat, const W: usize> Neg for L<F, W> {
     type Output = Self;
     #[inline(always)]
     fn neg(self) -> Self {
-        self.map(|a| -a)
+        let mut r = self.0;
+        for v in r.iter_mut() {
+            *v = -*v;
+        }
+        L(r)
     }
 }
 
 /// `(v + M) - M` lane by lane: the nearest integer (ties to even) for the arguments used here.
 #[inline(always)]
 fn round<F: LaneFloat, const W: usize>(v: L<F, W>) -> L<F, W> {
-    v.map(|a| (a + F::ROUND) - F::ROUND)
+    let mut r = v.0;
+    for a in r.iter_mut() {
+        *a = (*a + F::ROUND) - F::ROUND;
+    }
+    L(r)
 }
 
 /// Horner's scheme for `c[0] + x (c[1] + x (...))`.
@@ -239,15 +232,16 @@ fn horner<F: LaneFloat, const W: usize>(c: &[F], x: L<F, W>) -> L<F, W> {
 
 /// `(sin x, cos x)` on every lane (see the module's documentation for the method).
 ///
-/// Lanes with `|x| > REDUCE_LIMIT`, NaN or infinite send the whole chunk to `scalar`, the library's
-/// `sin_cos` of the chain's scalar type (so a non-finite lane gives NaN, as the scalar path does).
+/// Lanes with `|x| > REDUCE_LIMIT`, NaN or infinite send the whole chunk to the library's `sin_cos`
+/// of the chain's scalar type `T` (so a non-finite lane gives NaN, as the scalar path does).
 #[inline(always)]
-pub(crate) fn sin_cos<F: LaneFloat, const W: usize>(x: L<F, W>, scalar: impl Fn(F) -> (F, F)) -> (L<F, W>, L<F, W>) {
+pub(crate) fn sin_cos<T: RealField + Copy, F: LaneFloat, const W: usize>(x: L<F, W>) -> (L<F, W>, L<F, W>) {
     if !x.reducible() {
         let mut s = x;
         let mut c = x;
         for l in 0..W {
-            (s.0[l], c.0[l]) = scalar(x.0[l]);
+            let (st, ct) = x.0[l].to_real::<T>().sin_cos();
+            (s.0[l], c.0[l]) = (F::from_real(st), F::from_real(ct));
         }
         return (s, c);
     }
@@ -259,11 +253,15 @@ pub(crate) fn sin_cos<F: LaneFloat, const W: usize>(x: L<F, W>, scalar: impl Fn(
     let sin_r = r + r * r2 * horner(F::SIN, r2);
     let cos_r = L::splat(F::ONE) + r2 * horner(F::COS, r2);
     // Quadrant 0: (s, c); 1: (c, -s); 2: (-s, -c); 3: (-c, s).
-    let odd = |q: F| q == F::ONE || q == F::c(3.0);
-    let s = quadrant.select(odd, cos_r, sin_r);
-    let c = quadrant.select(odd, -sin_r, cos_r);
-    let upper = |q: F| q >= F::c(2.0);
-    (quadrant.select(upper, -s, s), quadrant.select(upper, -c, c))
+    let mut odd = [false; W];
+    let mut upper = [false; W];
+    for l in 0..W {
+        odd[l] = quadrant.0[l] == F::ONE || quadrant.0[l] == F::c(3.0);
+        upper[l] = quadrant.0[l] >= F::c(2.0);
+    }
+    let s = L::select(odd, cos_r, sin_r);
+    let c = L::select(odd, -sin_r, cos_r);
+    (L::select(upper, -s, s), L::select(upper, -c, c))
 }
 
 #[cfg(test)]
@@ -272,7 +270,7 @@ mod tests {
     use proptest::prelude::*;
 
     fn lanes_sin_cos<F: LaneFloat + RealField, const W: usize>(x: [F; W]) -> ([F; W], [F; W]) {
-        let (s, c) = sin_cos(L(x), |v: F| v.sin_cos());
+        let (s, c) = sin_cos::<F, F, W>(L(x));
         (s.0, c.0)
     }
 
