@@ -1,0 +1,332 @@
+//! A workspace map: ten million configurations drawn uniformly within a robot's joint limits, their
+//! tool positions and manipulability computed with `Chain::fk_and_jacobian_batch` (SIMD lanes, on
+//! every core), and a picture of where the tool can go: the density of tool positions in the vertical
+//! plane through the base (a thin slab about the base frame's x-z plane), each cell coloured by the
+//! mean manipulability of the configurations that reach it, with the robot drawn at its zero pose.
+//!
+//! `cargo run --release --example workspace -- [ROBOT] [--samples N] [--out DIR]`
+//!
+//! ROBOT is one of kin-robots' built-in chains: `panda` (the default), `ur5`, `puma560`, `stanford`,
+//! `excavator`. The picture is written to `DIR/workspace-ROBOT.svg` (default `target/workspace/`).
+
+use std::error::Error;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use kin::core::{Chain, JointKind, Limits};
+use kin::nalgebra::{IsometryMatrix3, SMatrix, SVector};
+use plotters::prelude::*;
+
+/// Cells of the picture's grid along each axis.
+const GRID: usize = 110;
+/// Configurations per batch call (and per unit of work handed to a thread).
+const BLOCK: usize = 4096;
+
+/// SplitMix64 (Steele, Lea and Flood, 2014): a small, fast generator; block `b` of the samples is drawn
+/// from seed `b`, so the map does not depend on the number of threads.
+struct SplitMix64(u64);
+
+impl SplitMix64 {
+    fn next_f64(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+}
+
+/// What the map of one robot found.
+#[derive(Debug, Clone)]
+pub struct Map {
+    /// The robot's name.
+    pub robot: String,
+    /// Configurations sampled.
+    pub samples: usize,
+    /// Tool positions that fell into the slab about the vertical plane.
+    pub in_slab: u64,
+    /// The picture's extent: horizontal coordinate (base x) and height (base z), metres.
+    pub x_range: (f64, f64),
+    /// See `x_range`.
+    pub z_range: (f64, f64),
+    /// Half the slab's thickness, metres.
+    pub half_thickness: f64,
+    /// Tool positions per cell, row-major from the top-left cell.
+    pub counts: Vec<u64>,
+    /// Mean manipulability per cell (0 where no position fell).
+    pub mean_manipulability: Vec<f64>,
+    /// The largest manipulability seen.
+    pub max_manipulability: f64,
+    /// Wall time of the sampling, kinematics and binning (not the drawing).
+    pub elapsed: Duration,
+    /// The lanes' instruction set.
+    pub instruction_set: &'static str,
+    /// Threads used.
+    pub threads: usize,
+}
+
+/// Yoshikawa's manipulability from a Jacobian: `sqrt(det(J J^T))` for `N >= 6`, `sqrt(det(J^T J))`
+/// below (the definition of `Chain::manipulability`), the determinant from an `L D L^T` factorisation
+/// of the symmetric positive semi-definite Gram matrix (a pivot that is not positive means a
+/// singular matrix: 0).
+pub fn manipulability<const N: usize>(j: &SMatrix<f64, 6, N>) -> f64 {
+    let m = N.min(6);
+    let mut g = [[0.0f64; 6]; 6];
+    for r in 0..m {
+        for c in 0..=r {
+            g[r][c] = if N >= 6 { j.row(r).dot(&j.row(c)) } else { j.column(r).dot(&j.column(c)) };
+        }
+    }
+    let mut det = 1.0;
+    for k in 0..m {
+        let d = g[k][k];
+        if d <= 0.0 {
+            return 0.0;
+        }
+        det *= d;
+        for r in k + 1..m {
+            let f = g[r][k] / d;
+            for c in k + 1..=r {
+                g[r][c] -= f * g[c][k];
+            }
+        }
+    }
+    det.sqrt()
+}
+
+fn sample<const N: usize>(chain: &Chain<f64, N>, rng: &mut SplitMix64) -> SVector<f64, N> {
+    SVector::from_fn(|i, _| {
+        let (lo, hi) = match (chain.joints()[i].limits(), chain.joints()[i].kind()) {
+            (Limits::Bounded { lower, upper }, _) => (lower, upper),
+            (Limits::Continuous, JointKind::Revolute) => (-std::f64::consts::PI, std::f64::consts::PI),
+            (Limits::Continuous, JointKind::Prismatic) => (-1.0, 1.0),
+        };
+        (lo + (hi - lo) * rng.next_f64()).min(hi)
+    })
+}
+
+/// Per-thread accumulators.
+struct Bins {
+    counts: Vec<u64>,
+    sums: Vec<f64>,
+    max: f64,
+    in_slab: u64,
+}
+
+/// Samples `samples` configurations of `chain` and bins their tool positions.
+pub fn map<const N: usize>(robot: &str, chain: &Chain<f64, N>, samples: usize) -> Map {
+    let reach = chain.reach_bound().unwrap_or(2.0);
+    let base = chain.base().translation.vector;
+    let (x_range, z_range) = ((base.x - reach, base.x + reach), (base.z - reach, base.z + reach));
+    let half_thickness = reach / 100.0;
+    let cell = 2.0 * reach / GRID as f64;
+    let blocks = samples.div_ceil(BLOCK);
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).min(blocks.max(1));
+    let start = Instant::now();
+    let parts: Vec<Bins> = std::thread::scope(|s| {
+        let handles: Vec<_> = (0..threads)
+            .map(|t| {
+                s.spawn(move || {
+                    let mut bins =
+                        Bins { counts: vec![0; GRID * GRID], sums: vec![0.0; GRID * GRID], max: 0.0, in_slab: 0 };
+                    let mut qs = vec![SVector::<f64, N>::zeros(); BLOCK];
+                    let mut poses = vec![IsometryMatrix3::identity(); BLOCK];
+                    let mut js = vec![SMatrix::<f64, 6, N>::zeros(); BLOCK];
+                    for b in (t..blocks).step_by(threads) {
+                        let n = BLOCK.min(samples - b * BLOCK);
+                        let mut rng = SplitMix64(b as u64);
+                        for q in &mut qs[..n] {
+                            *q = sample(chain, &mut rng);
+                        }
+                        if chain.fk_and_jacobian_batch(&qs[..n], &mut poses[..n], &mut js[..n]).is_err() {
+                            unreachable!("the slices have the same length");
+                        }
+                        for (pose, j) in poses[..n].iter().zip(&js[..n]) {
+                            let w = manipulability(j);
+                            bins.max = bins.max.max(w);
+                            let p = pose.translation.vector - base;
+                            if p.y.abs() > half_thickness {
+                                continue;
+                            }
+                            let col = ((p.x + reach) / cell).floor();
+                            let row = ((reach - p.z) / cell).floor();
+                            if (0.0..GRID as f64).contains(&col) && (0.0..GRID as f64).contains(&row) {
+                                let k = row as usize * GRID + col as usize;
+                                bins.counts[k] += 1;
+                                bins.sums[k] += w;
+                                bins.in_slab += 1;
+                            }
+                        }
+                    }
+                    bins
+                })
+            })
+            .collect();
+        handles.into_iter().map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e))).collect()
+    });
+    let mut counts = vec![0u64; GRID * GRID];
+    let mut sums = vec![0.0; GRID * GRID];
+    let (mut max, mut in_slab) = (0.0f64, 0);
+    for part in parts {
+        for k in 0..GRID * GRID {
+            counts[k] += part.counts[k];
+            sums[k] += part.sums[k];
+        }
+        max = max.max(part.max);
+        in_slab += part.in_slab;
+    }
+    let elapsed = start.elapsed();
+    let mean_manipulability = counts.iter().zip(&sums).map(|(&c, &s)| if c > 0 { s / c as f64 } else { 0.0 }).collect();
+    Map {
+        robot: robot.to_string(),
+        samples,
+        in_slab,
+        x_range,
+        z_range,
+        half_thickness,
+        counts,
+        mean_manipulability,
+        max_manipulability: max,
+        elapsed,
+        instruction_set: kin::core::batch_instruction_set(),
+        threads,
+    }
+}
+
+/// A perceptually ordered colour ramp (dark blue, teal, green, yellow) at `t` in [0, 1].
+fn ramp(t: f64) -> RGBColor {
+    const STOPS: [(f64, [f64; 3]); 5] = [
+        (0.0, [48.0, 18.0, 59.0]),
+        (0.25, [40.0, 110.0, 180.0]),
+        (0.5, [30.0, 170.0, 140.0]),
+        (0.75, [150.0, 205.0, 60.0]),
+        (1.0, [250.0, 230.0, 35.0]),
+    ];
+    let t = t.clamp(0.0, 1.0);
+    let i = STOPS.iter().rposition(|s| s.0 <= t).unwrap_or(0).min(STOPS.len() - 2);
+    let (a, b) = (STOPS[i], STOPS[i + 1]);
+    let f = (t - a.0) / (b.0 - a.0);
+    let c = |k: usize| (a.1[k] + f * (b.1[k] - a.1[k])).round() as u8;
+    RGBColor(c(0), c(1), c(2))
+}
+
+/// Draws the map and the robot at its zero pose (link origins projected onto the plane).
+pub fn draw<const N: usize>(path: &Path, map: &Map, chain: &Chain<f64, N>) -> Result<(), Box<dyn Error>> {
+    let root = SVGBackend::new(path, (820, 760)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let caption = format!(
+        "{}: {} configurations, {} within {:.0} mm of the plane y = 0",
+        map.robot,
+        map.samples,
+        map.in_slab,
+        map.half_thickness * 1e3
+    );
+    let mut chart = ChartBuilder::on(&root)
+        .caption(caption, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(50)
+        .right_y_label_area_size(10)
+        .build_cartesian_2d(map.x_range.0..map.x_range.1, map.z_range.0..map.z_range.1)?;
+    chart.configure_mesh().x_desc("x (m), base frame").y_desc("z (m)").disable_mesh().draw()?;
+    let cell_x = (map.x_range.1 - map.x_range.0) / GRID as f64;
+    let cell_z = (map.z_range.1 - map.z_range.0) / GRID as f64;
+    let most = map.counts.iter().copied().max().unwrap_or(1).max(1) as f64;
+    let max_w = if map.max_manipulability > 0.0 { map.max_manipulability } else { 1.0 };
+    chart.draw_series(map.counts.iter().enumerate().filter(|(_, c)| **c > 0).map(|(k, &c)| {
+        let (row, col) = (k / GRID, k % GRID);
+        let x0 = map.x_range.0 + col as f64 * cell_x;
+        let z1 = map.z_range.1 - row as f64 * cell_z;
+        // Opacity by density (log scale, so sparse edges stay visible), colour by manipulability.
+        let alpha = 0.15 + 0.85 * ((c as f64).ln_1p() / most.ln_1p());
+        let colour = ramp(map.mean_manipulability[k] / max_w).mix(alpha);
+        Rectangle::new([(x0, z1 - cell_z), (x0 + cell_x, z1)], colour.filled())
+    }))?;
+    // The robot at q = 0: base, every link origin, tool.
+    let q = SVector::<f64, N>::zeros();
+    let base = chain.base().translation.vector;
+    let mut points = vec![(base.x, base.z)];
+    points.extend(chain.link_frames_matrix(&q).iter().map(|f| (f.translation.vector.x, f.translation.vector.z)));
+    let tool = chain.fk_matrix(&q).translation.vector;
+    points.push((tool.x, tool.z));
+    chart
+        .draw_series(LineSeries::new(points.clone(), BLACK.stroke_width(3)))?
+        .label("robot at its zero pose")
+        .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(3)));
+    chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, BLACK.filled())))?;
+    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
+    // The colour key.
+    let key = format!("colour: mean manipulability, 0 to {:.3} (dark to yellow); opacity: density", max_w);
+    root.draw(&Text::new(key, (70, 735), ("sans-serif", 14).into_font()))?;
+    root.present()?;
+    Ok(())
+}
+
+/// Maps `robot` with `samples` configurations, writes `out/workspace-ROBOT.svg`, prints a summary.
+pub fn run(robot: &str, samples: usize, out: &Path, text: &mut impl Write) -> Result<(Map, PathBuf), Box<dyn Error>> {
+    std::fs::create_dir_all(out)?;
+    let file = out.join(format!("workspace-{robot}.svg"));
+    let map = match robot {
+        "panda" => report(robot, &kin::robots::panda::<f64>(), samples, &file, text)?,
+        "ur5" => report(robot, &kin::robots::ur5::<f64>(), samples, &file, text)?,
+        "puma560" => report(robot, &kin::robots::puma560::<f64>(), samples, &file, text)?,
+        "stanford" => report(robot, &kin::robots::stanford::<f64>(), samples, &file, text)?,
+        "excavator" => report(robot, &kin::robots::excavator::<f64>(), samples, &file, text)?,
+        other => {
+            return Err(format!("unknown robot {other:?}: use panda, ur5, puma560, stanford or excavator").into());
+        }
+    };
+    Ok((map, file))
+}
+
+fn report<const N: usize>(
+    robot: &str,
+    chain: &Chain<f64, N>,
+    samples: usize,
+    file: &Path,
+    text: &mut impl Write,
+) -> Result<Map, Box<dyn Error>> {
+    let map = map(robot, chain, samples);
+    let secs = map.elapsed.as_secs_f64();
+    writeln!(
+        text,
+        "{robot}: {} configurations in {:.3} s ({:.1} ns each, {:.1} million per second) on {} thread(s), lanes: {}",
+        map.samples,
+        secs,
+        secs * 1e9 / map.samples.max(1) as f64,
+        map.samples as f64 / secs / 1e6,
+        map.threads,
+        map.instruction_set
+    )?;
+    writeln!(
+        text,
+        "{} tool positions within {:.1} mm of the vertical plane through the base; largest manipulability {:.4}",
+        map.in_slab,
+        map.half_thickness * 1e3,
+        map.max_manipulability
+    )?;
+    draw(file, &map, chain)?;
+    writeln!(text, "wrote {}", file.display())?;
+    Ok(map)
+}
+
+fn main() -> Result<(), Box<dyn Error>> {
+    let mut args = std::env::args().skip(1);
+    let (mut robot, mut samples, mut out) = ("panda".to_string(), 10_000_000usize, PathBuf::from("target/workspace"));
+    while let Some(arg) = args.next() {
+        match arg.as_str() {
+            "--samples" => samples = args.next().ok_or("--samples needs a number")?.parse()?,
+            "--out" => out = PathBuf::from(args.next().ok_or("--out needs a folder")?),
+            name if !name.starts_with('-') => robot = name.to_string(),
+            other => {
+                return Err(
+                    format!("unknown argument {other:?}; usage: workspace [ROBOT] [--samples N] [--out DIR]").into()
+                );
+            }
+        }
+    }
+    run(&robot, samples, &out, &mut std::io::stdout())?;
+    Ok(())
+}
