@@ -38,9 +38,9 @@ pub(crate) trait LaneFloat:
     /// Largest `|x|` reduced on the lanes.
     const REDUCE_LIMIT: Self;
     /// Taylor coefficients of `sin r = r + r^3 (S[0] + r^2 (S[1] + ...))`.
-    const SIN: &'static [Self];
+    const SIN: [Self; 8];
     /// Taylor coefficients of `cos r = 1 + r^2 (C[0] + r^2 (C[1] + ...))`.
-    const COS: &'static [Self];
+    const COS: [Self; 9];
     fn abs(self) -> Self;
     /// A small constant, exactly representable in both types.
     fn c(v: f64) -> Self;
@@ -58,7 +58,7 @@ impl LaneFloat for f64 {
     const PIO2: [f64; 3] = [1.570_796_326_734_125_6, 6.077_100_506_303_966e-11, 2.022_266_248_795_950_6e-21];
     // k <= 2^17 here, far inside the 2^20 for which k * PIO2[0] and k * PIO2[1] are exact.
     const REDUCE_LIMIT: f64 = 1.0e5;
-    const SIN: &'static [f64] = &[
+    const SIN: [f64; 8] = [
         -1.0 / 6.0,
         1.0 / 120.0,
         -1.0 / 5_040.0,
@@ -68,7 +68,7 @@ impl LaneFloat for f64 {
         -1.0 / 1_307_674_368_000.0,
         1.0 / 355_687_428_096_000.0,
     ];
-    const COS: &'static [f64] = &[
+    const COS: [f64; 9] = [
         -1.0 / 2.0,
         1.0 / 24.0,
         -1.0 / 720.0,
@@ -106,9 +106,11 @@ impl LaneFloat for f32 {
     const PIO2: [f32; 3] = [1.570_800_8, -4.453_584_6e-6, -8.705_516e-10];
     // k <= 2547 here, inside the 2^12 for which k * PIO2[0] and k * PIO2[1] are exact.
     const REDUCE_LIMIT: f32 = 4_000.0;
-    const SIN: &'static [f32] = &[-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5_040.0, 1.0 / 362_880.0, -1.0 / 39_916_800.0];
-    const COS: &'static [f32] =
-        &[-1.0 / 2.0, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0, -1.0 / 3_628_800.0, 1.0 / 479_001_600.0];
+    // The higher terms are below half an ulp of f32 and set to 0 (the arrays have the f64 lengths).
+    const SIN: [f32; 8] =
+        [-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5_040.0, 1.0 / 362_880.0, -1.0 / 39_916_800.0, 0.0, 0.0, 0.0];
+    const COS: [f32; 9] =
+        [-1.0 / 2.0, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0, -1.0 / 3_628_800.0, 1.0 / 479_001_600.0, 0.0, 0.0, 0.0];
     #[inline(always)]
     fn abs(self) -> f32 {
         f32::abs(self)
@@ -137,18 +139,6 @@ impl<F: LaneFloat, const W: usize> L<F, W> {
     #[inline(always)]
     pub fn splat(v: F) -> Self {
         L([v; W])
-    }
-
-    /// `if mask[l] { a } else { b }`, lane by lane.
-    #[inline(always)]
-    fn select(mask: [bool; W], a: Self, b: Self) -> Self {
-        let mut r = b.0;
-        for l in 0..W {
-            if mask[l] {
-                r[l] = a.0[l];
-            }
-        }
-        L(r)
     }
 
     /// Whether every lane is within the range that [`sin_cos`] reduces on the lanes (false for NaN).
@@ -222,7 +212,7 @@ fn round<F: LaneFloat, const W: usize>(v: L<F, W>) -> L<F, W> {
 
 /// Horner's scheme for `c[0] + x (c[1] + x (...))`.
 #[inline(always)]
-fn horner<F: LaneFloat, const W: usize>(c: &[F], x: L<F, W>) -> L<F, W> {
+fn horner<F: LaneFloat, const W: usize, const K: usize>(c: [F; K], x: L<F, W>) -> L<F, W> {
     let mut acc = L::splat(F::ZERO);
     for &k in c.iter().rev() {
         acc = acc * x + L::splat(k);
@@ -253,15 +243,16 @@ pub(crate) fn sin_cos<T: RealField + Copy, F: LaneFloat, const W: usize>(x: L<F,
     let sin_r = r + r * r2 * horner(F::SIN, r2);
     let cos_r = L::splat(F::ONE) + r2 * horner(F::COS, r2);
     // Quadrant 0: (s, c); 1: (c, -s); 2: (-s, -c); 3: (-c, s).
-    let mut odd = [false; W];
-    let mut upper = [false; W];
+    // Quadrant q turns (sin r, cos r) by q quarter turns: with (a, b) = (cos q pi/2, sin q pi/2),
+    // a = |q - 2| - 1 and b = 1 - |q - 1| for q in {0, 1, 2, 3}, exactly; one of them is 0. Arithmetic
+    // instead of lane selects, which the vectoriser handles less reliably.
+    let mut a = quadrant;
+    let mut b = quadrant;
     for l in 0..W {
-        odd[l] = quadrant.0[l] == F::ONE || quadrant.0[l] == F::c(3.0);
-        upper[l] = quadrant.0[l] >= F::c(2.0);
+        a.0[l] = (quadrant.0[l] - F::c(2.0)).abs() - F::ONE;
+        b.0[l] = F::ONE - (quadrant.0[l] - F::ONE).abs();
     }
-    let s = L::select(odd, cos_r, sin_r);
-    let c = L::select(odd, -sin_r, cos_r);
-    (L::select(upper, -s, s), L::select(upper, -c, c))
+    (a * sin_r + b * cos_r, a * cos_r - b * sin_r)
 }
 
 #[cfg(test)]
