@@ -11,7 +11,7 @@ use std::hint::black_box;
 
 use criterion::{BenchmarkGroup, Criterion, Throughput, criterion_group, criterion_main, measurement::WallTime};
 use kin_core::Chain;
-use nalgebra::{IsometryMatrix3, RealField, SMatrix, SVector};
+use nalgebra::{IsometryMatrix3, RealField, SMatrix};
 use rayon::prelude::*;
 
 const COUNT: usize = 4096;
