@@ -71,6 +71,7 @@ pub struct Map {
 /// below (the definition of `Chain::manipulability`), the determinant from an `L D L^T` factorisation
 /// of the symmetric positive semi-definite Gram matrix (a pivot that is not positive means a
 /// singular matrix: 0).
+#[allow(clippy::needless_range_loop)] // the triangular factorisation reads best with indices
 pub fn manipulability<const N: usize>(j: &SMatrix<f64, 6, N>) -> f64 {
     let m = N.min(6);
     let mut g = [[0.0f64; 6]; 6];
@@ -116,6 +117,7 @@ struct Bins {
 }
 
 /// Samples `samples` configurations of `chain` and bins their tool positions.
+#[allow(clippy::useless_vec)] // the per-thread buffers (up to 1.4 MB) belong on the heap, not on a thread's stack
 pub fn map<const N: usize>(robot: &str, chain: &Chain<f64, N>, samples: usize) -> Map {
     let reach = chain.reach_bound().unwrap_or(2.0);
     let base = chain.base().translation.vector;
