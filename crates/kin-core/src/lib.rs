@@ -3,6 +3,7 @@
 #![forbid(unsafe_code)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
+mod batch;
 mod chain;
 #[cfg(feature = "std")]
 mod dyn_chain;
@@ -10,12 +11,14 @@ mod error;
 mod jacobian;
 mod joint;
 mod kinematics;
+mod lanes;
 mod random;
 #[cfg(feature = "serde")]
 pub mod robot_file;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
 
+pub use batch::batch_instruction_set;
 pub use chain::Chain;
 #[cfg(feature = "std")]
 pub use dyn_chain::{DynChain, MAX_DOF};
