@@ -232,6 +232,16 @@ class Robot:
         is checked before any is solved; errors name the target's index.
         """
 
+    def ik_all(self, target: _Array, q0: Optional[_Array] = None) -> _F64:
+        """Every closed-form solution, ``(k, dof)``, for a pose ``(4, 4)`` or, for robots whose
+        position solves alone (the excavator), a position ``(3,)``; each within the limits.
+
+        ``q0`` (default ``limit_centres()``) gives the values of the joints the closed form keeps fixed
+        (a 7-joint arm's locked joint), and every revolute joint is moved by whole turns to its
+        equivalent nearest ``q0``. An unreachable target gives ``k == 0``. Raises ``IkInputError`` for
+        bad input and for a robot with no closed form (e.g. random twists).
+        """
+
     # -- export ------------------------------------------------------------------------------
     def to_urdf(self) -> str:
         """The robot as a URDF document (one link per DH frame; joints named as here)."""

@@ -131,3 +131,36 @@ def test_transpose_solver_with_more_iterations():
     sol = exc.ik(target, q0=[0.0, -0.5, 0.5, 0.0], solver="transpose", restarts=0, max_iterations=5000,
                  position_tolerance=1e-4)
     assert sol.success and np.linalg.norm(exc.fk(sol.q)[:3, 3] - target) <= 1e-4
+
+
+def test_ik_all_returns_every_closed_form_solution():
+    ur5 = kin.robots.ur5()
+    q = np.array([0.4, -1.1, 1.3, -0.8, 1.2, 0.3])
+    pose = ur5.fk(q)
+    solutions = ur5.ik_all(pose)
+    assert solutions.ndim == 2 and solutions.shape[1] == 6 and 1 <= len(solutions) <= 8
+    for s in solutions:
+        assert np.abs(ur5.fk(s) - pose).max() < 1e-9
+        assert ur5.within_limits(s)
+    assert np.abs(solutions - q).max(axis=1).min() < 1e-9  # the configuration the pose came from
+    # The excavator's position solves alone; the bucket joint keeps q0's value.
+    excavator = kin.robots.excavator()
+    q0 = np.array([0.0, -0.8, 0.8, 0.3])
+    tip = excavator.fk(np.array([0.2, -0.9, 1.1, 0.3]))[:3, 3]
+    positions = excavator.ik_all(tip, q0=q0)
+    assert len(positions) >= 1
+    for s in positions:
+        assert np.abs(excavator.fk(s)[:3, 3] - tip).max() < 1e-9
+        assert s[3] == 0.3
+    # Out of reach: no solutions, not an exception.
+    far = pose.copy()
+    far[:3, 3] = [5.0, 0.0, 0.0]
+    assert ur5.ik_all(far).shape == (0, 6)
+
+
+def test_ik_all_refuses_a_robot_without_a_closed_form():
+    twisted = kin.Robot.from_dh([(0.2, t, 0.1, 0.0) for t in (0.3, 0.5, 0.2, 0.7, 0.4, 0.6)])
+    with pytest.raises(kin.IkInputError, match="closed form"):
+        twisted.ik_all(np.eye(4))
+    with pytest.raises(kin.IkInputError):
+        kin.robots.ur5().ik_all(np.zeros(5))

@@ -1,9 +1,10 @@
-//! `Robot.ik`, `Robot.ik_batch` and `kin.IkResult`: kin-ik's run-time solvers ([`SolverConfig`])
+//! `Robot.ik`, `Robot.ik_batch`, `Robot.ik_all` and `kin.IkResult`: kin-ik's run-time solvers ([`SolverConfig`])
 //! with numpy targets; not converging is a result (`success == False`), never an exception.
 
-use kin::core::{DynChain, MAX_DOF};
+use kin::analytic::Analytic;
+use kin::core::{Chain, DynChain, MAX_DOF, with_chain};
 use kin::ik::{DynIkError, DynIkSolver, DynSolution, SolverConfig, SolverKind, Target};
-use kin::nalgebra::{Isometry3, IsometryMatrix3, Point3, UnitQuaternion};
+use kin::nalgebra::{Isometry3, IsometryMatrix3, Point3, SVector, UnitQuaternion};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
@@ -201,14 +202,12 @@ fn result(py: Python<'_>, dof: usize, o: &Outcome) -> PyResult<IkResult> {
     })
 }
 
-/// `Robot.ik`.
-pub fn solve_one(
-    py: Python<'_>,
+/// The target and the seed (`q0`, or the limit centres) of one call, checked.
+fn inputs(
     robot: &kin::Robot,
     target: &Bound<'_, PyAny>,
     q0: Option<&Bound<'_, PyAny>>,
-    config: &SolverConfig,
-) -> PyResult<IkResult> {
+) -> PyResult<(Target<f64>, Vec<f64>)> {
     let chain = robot.chain();
     let dof = chain.dof();
     let expected = "(4, 4) (a pose) or (3,) (a position)";
@@ -227,9 +226,47 @@ pub fn solve_one(
             q0.values().to_vec()
         }
     };
+    Ok((target, seed))
+}
+
+/// `Robot.ik`.
+pub fn solve_one(
+    py: Python<'_>,
+    robot: &kin::Robot,
+    target: &Bound<'_, PyAny>,
+    q0: Option<&Bound<'_, PyAny>>,
+    config: &SolverConfig,
+) -> PyResult<IkResult> {
+    let (target, seed) = inputs(robot, target, q0)?;
     let solver = config.build::<f64>();
-    let outcome = solve(chain, solver.as_ref(), &target, &seed).map_err(ik_error)?;
-    result(py, dof, &outcome)
+    let outcome = solve(robot.chain(), solver.as_ref(), &target, &seed).map_err(ik_error)?;
+    result(py, robot.chain().dof(), &outcome)
+}
+
+/// `Robot.ik_all`: every closed-form solution, one row each, `(k, dof)`.
+pub fn solve_all<'py>(
+    py: Python<'py>,
+    robot: &kin::Robot,
+    target: &Bound<'py, PyAny>,
+    q0: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyArray2<f64>>> {
+    let (target, seed) = inputs(robot, target, q0)?;
+    let chain = robot.chain();
+    let flat = with_chain!(chain, c => closed_form(c, &target, &seed)).map_err(ik_error)?;
+    let dof = chain.dof();
+    Ok(PyArray2::from_array(py, &view2(&flat, flat.len() / dof, dof)?))
+}
+
+/// kin-analytic's solutions for `target`, flattened row by row.
+fn closed_form<const N: usize>(chain: &Chain<f64, N>, target: &Target<f64>, seed: &[f64]) -> Result<Vec<f64>, String> {
+    let solver = Analytic::new(chain).map_err(|e| format!("no closed form for this robot: {e}"))?;
+    let seed = SVector::from_column_slice(seed);
+    let all = match target {
+        Target::Position(p) => solver.solve_position_all(p, &seed),
+        Target::Pose(pose) => solver.solve_all(pose, &seed),
+        _ => return Err("ik_all takes a (4, 4) pose or a (3,) position".into()),
+    };
+    Ok(all.iter().flat_map(|q| q.iter().copied()).collect())
 }
 
 fn ik_error_string(message: String) -> PyErr {

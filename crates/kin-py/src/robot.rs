@@ -437,6 +437,23 @@ impl Robot {
         ik::solve_batch(py, &self.inner, targets, q0, &config, threads)
     }
 
+    /// Every closed-form solution (kin-analytic) for a tool pose `(4, 4)`, or a tool position `(3,)`
+    /// for robots whose position solves alone (the excavator), as `(k, dof)`, each within the limits.
+    ///
+    /// `q0` gives the values of the joints the closed form keeps fixed (a 7-joint arm's locked joint;
+    /// default: `limit_centres()`), and each revolute joint is moved by whole turns to its equivalent
+    /// nearest `q0`. An unreachable target gives `k == 0`. Raises `IkInputError` for bad input and for a
+    /// robot without a closed form.
+    #[pyo3(signature = (target, q0 = None))]
+    fn ik_all<'py>(
+        &self,
+        py: Python<'py>,
+        target: &Bound<'py, PyAny>,
+        q0: Option<&Bound<'py, PyAny>>,
+    ) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        ik::solve_all(py, &self.inner, target, q0)
+    }
+
     /// The robot as a URDF document.
     fn to_urdf(&self) -> String {
         self.inner.to_urdf()
