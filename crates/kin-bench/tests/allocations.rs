@@ -134,6 +134,9 @@ fn dyn_chains_never_allocate() {
             assert_eq!(allocations(|| chain.fk_matrix(&q).unwrap()).0, 0, "dof {n} fk_matrix");
             assert_eq!(allocations(|| chain.jacobian_into(&q, &mut j).unwrap()).0, 0, "dof {n} jacobian_into");
             assert_eq!(allocations(|| chain.link_frames_into(&q, &mut frames).unwrap()).0, 0, "dof {n} frames");
+            let flat: Vec<f64> = q.iter().copied().cycle().take(70 * n).collect();
+            let mut poses = vec![nalgebra::IsometryMatrix3::identity(); 70];
+            assert_eq!(allocations(|| chain.fk_batch(&flat, &mut poses).unwrap()).0, 0, "dof {n} fk_batch");
             let target = Target::Pose(chain.fk(&q).unwrap());
             let (count, result) = allocations(|| solver.solve_dyn(&chain, &target, &centres).ok());
             assert_eq!(count, 0, "dof {n} solve_dyn: {count} allocations");

@@ -27,7 +27,7 @@ pub const MAX_DOF: usize = 12;
 /// # Contents
 /// - Building: [`DynChain::new`], [`DynChain::with_base`], [`DynChain::with_tool`],
 ///   [`DynChain::try_with_base`], [`DynChain::try_with_tool`].
-/// - Forward kinematics: [`DynChain::fk`], [`DynChain::fk_matrix`], [`DynChain::link_frames`],
+/// - Forward kinematics: [`DynChain::fk`], [`DynChain::fk_matrix`], [`DynChain::fk_batch`], [`DynChain::link_frames`],
 ///   [`DynChain::link_frames_into`], [`DynChain::transform_point`].
 /// - Jacobians: [`DynChain::jacobian`], [`DynChain::jacobian_into`], [`DynChain::jacobian_in_tool_frame`],
 ///   [`DynChain::manipulability`].
@@ -245,6 +245,24 @@ fn vector<T: RealField + Copy, const N: usize>(what: &'static str, values: &[T])
     }
 }
 
+/// [`DynChain::fk_batch`] on the sized chain, through a stack buffer of 64 configurations.
+fn fk_batch_sized<T: RealField + Copy, const N: usize>(
+    chain: &Chain<T, N>,
+    qs: &[T],
+    out: &mut [IsometryMatrix3<T>],
+) -> Result<(), KinError> {
+    const CHUNK: usize = 64;
+    check_len("qs", out.len() * N, qs.len())?;
+    let mut buffer = [SVector::<T, N>::zeros(); CHUNK];
+    for (values, poses) in qs.chunks(CHUNK * N).zip(out.chunks_mut(CHUNK)) {
+        for (slot, q) in buffer.iter_mut().zip(values.chunks_exact(N)) {
+            *slot = SVector::from_column_slice(q);
+        }
+        chain.fk_batch(&buffer[..poses.len()], poses)?;
+    }
+    Ok(())
+}
+
 fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), KinError> {
     if expected == found { Ok(()) } else { Err(KinError::LengthMismatch { what, expected, found }) }
 }
@@ -332,6 +350,32 @@ impl<T: RealField + Copy> DynChain<T> {
     /// As [`DynChain::fk`].
     pub fn fk_matrix(&self, q: &[T]) -> Result<IsometryMatrix3<T>, KinError> {
         with_chain!(self, c => Ok(c.fk_matrix(&vector("q", q)?)))
+    }
+
+    /// [`Chain::fk_batch`]: the tool poses of many configurations at once, on SIMD lanes. `qs` holds
+    /// them one after another, `dof` values each (the layout of a row-major `(m, dof)` array), and
+    /// `out[k]` receives the pose of configuration `k`, equal to [`DynChain::fk_matrix`] to rounding
+    /// (1e-12 m in `f64`). Allocates nothing: configurations go through the sized chain 64 at a time,
+    /// from a buffer on the stack. A non-finite value spoils only its own pose.
+    ///
+    /// # Errors
+    /// [`KinError::LengthMismatch`] naming `"qs"` (not a whole number of configurations, or not one per
+    /// pose in `out`); nothing is written then.
+    ///
+    /// ```
+    /// use kin_core::DynChain;
+    /// use nalgebra::IsometryMatrix3;
+    ///
+    /// let arm = DynChain::from(kin_core::Chain::<f64, 2>::new([kin_core::Joint::revolute(1.0, 0.0, 0.0, 0.0); 2])?);
+    /// let qs = [0.0, 0.0, 0.5, -0.5, 1.0, 0.2]; // three configurations
+    /// let mut poses = [IsometryMatrix3::identity(); 3];
+    /// arm.fk_batch(&qs, &mut poses)?;
+    /// assert!((poses[1].to_homogeneous() - arm.fk_matrix(&qs[2..4])?.to_homogeneous()).abs().max() < 1e-12);
+    /// assert!(arm.fk_batch(&qs[..5], &mut poses).is_err());
+    /// # Ok::<(), kin_core::KinError>(())
+    /// ```
+    pub fn fk_batch(&self, qs: &[T], out: &mut [IsometryMatrix3<T>]) -> Result<(), KinError> {
+        with_chain!(self, c => fk_batch_sized(c, qs, out))
     }
 
     /// [`Chain::link_frames`]: element i is the world pose of frame {i+1} (the tool not applied).

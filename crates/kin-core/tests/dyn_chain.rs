@@ -63,6 +63,17 @@ fn agrees<const N: usize>(joints: &[Joint<f64>], base: Isometry3<f64>, tool: Iso
     assert_eq!(dynamic.limit_centres(), sized.limit_centres().as_slice());
     assert_eq!(dynamic.reach_bound(), sized.reach_bound());
     assert_eq!(dynamic.joints(), sized.joints().as_slice());
+    // Batches of any length (across the 64-configuration chunks), against the sized scalar FK.
+    for m in [0, 1, 5, 64, 130] {
+        let flat: Vec<f64> = (0..m * N).map(|k| q[k % N] + 0.01 * (k / N) as f64).collect();
+        let mut poses = vec![IsometryMatrix3::identity(); m];
+        dynamic.fk_batch(&flat, &mut poses).unwrap();
+        for (pose, qk) in poses.iter().zip(flat.chunks_exact(N)) {
+            let scalar = sized.fk_matrix(&SVector::from_column_slice(qk));
+            let scale = 1.0 + scalar.translation.vector.norm();
+            assert!((pose.to_homogeneous() - scalar.to_homogeneous()).abs().max() < 1e-12 * scale);
+        }
+    }
     assert_eq!(Chain::<f64, N>::try_from(dynamic).unwrap(), sized);
 }
 
@@ -94,6 +105,10 @@ fn wrong_lengths_name_both_lengths() {
     assert_eq!(arm.within_limits(&short), Err(err.clone()));
     assert_eq!(arm.clamp_to_limits(&short), Err(err));
     let mut frames = [IsometryMatrix3::identity(); 2];
+    assert_eq!(
+        arm.fk_batch(&[0.0; 7], &mut frames),
+        Err(KinError::LengthMismatch { what: "qs", expected: 6, found: 7 })
+    );
     assert_eq!(
         arm.link_frames_into(&[0.0; 3], &mut frames),
         Err(KinError::LengthMismatch { what: "out", expected: 3, found: 2 })

@@ -310,9 +310,15 @@ impl Robot {
                     let mut write = out.readwrite();
                     let slots = write.as_slice_mut().map_err(|e| kin_error(e.to_string()))?;
                     let dof = chain.dof();
+                    // kin-core's SIMD batch, 64 configurations at a time.
                     py.detach(|| {
-                        for (slot, q) in slots.chunks_exact_mut(16).zip(values.chunks_exact(dof)) {
-                            write_matrix(&chain.fk_matrix(q).map_err(from_core)?, slot);
+                        let mut poses = [IsometryMatrix3::identity(); 64];
+                        for (slots, qs) in slots.chunks_mut(16 * 64).zip(values.chunks(64 * dof)) {
+                            let poses = &mut poses[..qs.len() / dof];
+                            chain.fk_batch(qs, poses).map_err(from_core)?;
+                            for (slot, pose) in slots.chunks_exact_mut(16).zip(poses.iter()) {
+                                write_matrix(pose, slot);
+                            }
                         }
                         Ok::<(), PyErr>(())
                     })?;
