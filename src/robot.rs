@@ -19,7 +19,7 @@ use kin_urdf::{ExportNames, Urdf, UrdfError};
 /// let flange = panda.chain().fk(&panda.chain().limit_centres())?;
 /// assert!(flange.translation.vector.norm() > 0.3);
 /// assert!(panda.to_string().contains("panda_joint7"));
-/// # Ok::<(), kin::LoadError>(())
+/// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
 pub struct Robot {
@@ -121,7 +121,7 @@ impl Robot {
     ///
     /// ```
     /// let ur5 = kin::Robot::load("ur5", None, None)?;
-    /// assert_eq!(ur5.chain.dof(), 6);
+    /// assert_eq!(ur5.chain().dof(), 6);
     /// let err = kin::Robot::load("kuka", None, None).unwrap_err();
     /// assert!(err.to_string().starts_with("unknown robot `kuka`"));
     /// # Ok::<(), kin::LoadError>(())
