@@ -8,7 +8,8 @@ inputs: random configurations within the limits (seeded), and the shared IK work
 judged by one independent yardstick: the pose kin's FK gives at the returned configuration, with
 1e-6 m and 1e-6 rad as the bar, and within the joint limits.
 
-Per-call figures are medians over repeats of the mean over a block of calls. Peers that are not
+Per-call figures are medians over repeats of the mean over a block of calls (IK: over 3 passes of
+the targets), so the first pass's warm-up does not count. Peers that are not
 installed are skipped and named. Run it from the repository root with a venv that has kin and the
 peers:
 
@@ -47,6 +48,18 @@ def per_call(fn, inputs, repeats, per_item=1):
             fn(x)
         samples.append((time.perf_counter() - start) / (len(inputs) * per_item) * 1e6)
     return statistics.median(samples)
+
+
+def ik_mean(solve, targets, seeds, repeats):
+    """Median over `repeats` passes of the mean time (µs) of `solve(target, seed)` over the targets,
+    and the answers of the last pass. The median drops the first pass's warm-up (caches, page faults,
+    lazy imports), as `per_call` does."""
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        answers = [solve(t, s) for t, s in zip(targets, seeds)]
+        samples.append((time.perf_counter() - start) / len(targets) * 1e6)
+    return statistics.median(samples), answers
 
 
 def once(fn, repeats):
@@ -91,6 +104,7 @@ def main():
     parser.add_argument("--quick", action="store_true", help="fewer repeats and IK targets (a smoke run)")
     args = parser.parse_args()
     repeats = 3 if args.quick else 7
+    ik_repeats = 2 if args.quick else 3
     n_ik = 100 if args.quick else 1000
     n_peer_ik = 50 if args.quick else 200
     n_ikpy = 10 if args.quick else 30
@@ -106,7 +120,7 @@ def main():
     print(f"# kin {getattr(kin, '__version__', '')} beside its peers, Panda (7 joints)\n")
     print(f"- Python {platform.python_version()}, numpy {np.__version__}, {platform.machine()}, "
           f"{os.cpu_count()} logical CPUs, {platform.platform()}")
-    print(f"- {repeats} repeats; medians of per-call means; configurations: 1000 uniform within the limits; "
+    print(f"- {repeats} repeats ({ik_repeats} passes over the IK targets); medians of per-call means; configurations: 1000 uniform within the limits; "
           f"IK: the shared workload's first {n_ik} targets and seeds")
     print(f"- command: `python {' '.join(sys.argv)}`")
 
@@ -120,11 +134,7 @@ def main():
     jac_rows.append(("kin", "`robot.jacobian(qs)`, 1000 at once",
                      f"{per_call(panda.jacobian, [qs], repeats, 1000):.3f} µs", "per configuration"))
 
-    sols = []
-    start = time.perf_counter()
-    for t, s in zip(targets, seeds):
-        sols.append(panda.ik(t, q0=s))
-    single_us = (time.perf_counter() - start) / n_ik * 1e6
+    single_us, sols = ik_mean(lambda t, s: panda.ik(t, q0=s), targets, seeds, ik_repeats)
     ok = judge(panda, [r.q for r in sols], targets)
     ik_rows.append(("kin", "`robot.ik(T, q0)` (dls, 100 restarts)", f"{single_us:.1f} µs mean",
                     f"{ok}/{n_ik} reached"))
@@ -153,12 +163,11 @@ def main():
         fk_rows.append((ver, "`DHRobot.fkine(q)` (Python DH)",
                         f"{per_call(dh_robot.fkine, q_list[:100], repeats):.1f} µs", ""))
         jac_rows.append((ver, "`ets.jacob0(q)` (C++)", f"{per_call(ets.jacob0, q_list, repeats):.2f} µs", ""))
-        rtb_q = []
-        start = time.perf_counter()
-        for t, s in zip(targets[:n_peer_ik], seeds[:n_peer_ik]):
+        def rtb_ik(t, s):
             sol = ets.ik_LM(t, q0=s, ilimit=100, slimit=101, tol=1e-14, joint_limits=True, method="chan")
-            rtb_q.append(np.asarray(sol[0]))
-        us = (time.perf_counter() - start) / n_peer_ik * 1e6
+            return np.asarray(sol[0])
+
+        us, rtb_q = ik_mean(rtb_ik, targets[:n_peer_ik], seeds[:n_peer_ik], ik_repeats)
         ok = judge(panda, rtb_q, targets[:n_peer_ik])
         ik_rows.append((ver, "`ets.ik_LM(T, q0, method='chan')` (C++, up to 100 restarts)", f"{us:.1f} µs mean",
                         f"first {n_peer_ik} targets, {ok} reached"))
@@ -226,12 +235,11 @@ def main():
             ver = f"ikpy {getattr(ikpy, '__version__', '')}".strip()
             fk_rows.append((ver, "`chain.forward_kinematics(q)`",
                             f"{per_call(chain.forward_kinematics, full_qs[:200], repeats):.1f} µs", ""))
-            ikpy_q = []
-            start = time.perf_counter()
-            for t, s in zip(targets[:n_ikpy], seeds[:n_ikpy]):
+            def ikpy_ik(t, s):
                 sol = chain.inverse_kinematics_frame(t, initial_position=full(s), orientation_mode="all")
-                ikpy_q.append(np.asarray(sol)[np.array(mask)])
-            us = (time.perf_counter() - start) / n_ikpy * 1e6
+                return np.asarray(sol)[np.array(mask)]
+
+            us, ikpy_q = ik_mean(ikpy_ik, targets[:n_ikpy], seeds[:n_ikpy], ik_repeats)
             ok = judge(panda, ikpy_q, targets[:n_ikpy])
             ik_rows.append((ver, "`chain.inverse_kinematics_frame(T, q0, 'all')` (scipy)", f"{us:.0f} µs mean",
                             f"first {n_ikpy} targets, {ok} reached"))

@@ -138,6 +138,19 @@ def test_inputs_of_any_float_kind():
     assert robot.fk([0, 0, 0, -1, 0, 1, 0]).dtype == np.float64
     fortran = np.asfortranarray(view)
     np.testing.assert_array_equal(robot.jacobian(fortran), robot.jacobian(view))
+    # A misaligned float64 buffer, as unpickling can give (Dask's workers do): C-contiguous but not
+    # aligned, so it is copied through numpy.
+    raw = np.zeros(view.size * 8 + 1, dtype=np.uint8)
+    misaligned = np.frombuffer(raw.data, dtype=np.float64, count=view.size, offset=1).reshape(view.shape)
+    misaligned[...] = view
+    assert misaligned.flags.c_contiguous and not misaligned.flags.aligned
+    np.testing.assert_array_equal(robot.fk(misaligned), expected)
+    targets = robot.fk(view)
+    raw_t = np.zeros(targets.size * 8 + 1, dtype=np.uint8)
+    misaligned_t = np.frombuffer(raw_t.data, dtype=np.float64, count=targets.size, offset=1).reshape(targets.shape)
+    misaligned_t[...] = targets
+    np.testing.assert_array_equal(robot.ik_batch(misaligned_t, q0=view, threads=1)[0],
+                                  robot.ik_batch(targets, q0=view, threads=1)[0])
     # An empty batch is a batch of nothing.
     assert robot.fk(np.zeros((0, 7))).shape == (0, 4, 4)
     assert robot.jacobian(np.zeros((0, 7))).shape == (0, 6, 7)

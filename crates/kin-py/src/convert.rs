@@ -8,13 +8,13 @@ use pyo3::prelude::*;
 use pyo3::sync::PyOnceLock;
 use pyo3::types::PyDict;
 
-/// `numpy.asarray` and `numpy.float64`, looked up once.
-static NUMPY: PyOnceLock<(Py<PyAny>, Py<PyAny>)> = PyOnceLock::new();
+/// `numpy.asarray`, `numpy.array` and `numpy.float64`, looked up once.
+static NUMPY: PyOnceLock<(Py<PyAny>, Py<PyAny>, Py<PyAny>)> = PyOnceLock::new();
 
-fn numpy_functions(py: Python<'_>) -> PyResult<&(Py<PyAny>, Py<PyAny>)> {
+fn numpy_functions(py: Python<'_>) -> PyResult<&(Py<PyAny>, Py<PyAny>, Py<PyAny>)> {
     NUMPY.get_or_try_init(py, || {
         let np = py.import("numpy")?;
-        Ok((np.getattr("asarray")?.unbind(), np.getattr("float64")?.unbind()))
+        Ok((np.getattr("asarray")?.unbind(), np.getattr("array")?.unbind(), np.getattr("float64")?.unbind()))
     })
 }
 
@@ -44,6 +44,9 @@ impl Floats {
 ///
 /// Accepts numpy arrays and anything `numpy.asarray` reads (lists, tuples, scalars) whose dtype is a
 /// float, signed or unsigned integer; `err` builds the exception (naming `what`) for anything else.
+/// A C-contiguous, aligned float64 array is copied directly; anything else (other dtypes, strided
+/// views, and the misaligned buffers that unpickling can give, as Dask's workers do) goes through a
+/// new float64 copy made by `numpy.array`.
 pub fn float_array(obj: &Bound<'_, PyAny>, what: &str, expected: &str, err: fn(String) -> PyErr) -> PyResult<Floats> {
     let copy = |a: &Bound<'_, PyArrayDyn<f64>>| -> PyResult<Floats> {
         let values = a.to_vec().map_err(|e| err(format!("{what}: {e}")))?;
@@ -51,11 +54,12 @@ pub fn float_array(obj: &Bound<'_, PyAny>, what: &str, expected: &str, err: fn(S
     };
     if let Ok(a) = obj.cast::<PyArrayDyn<f64>>()
         && a.is_c_contiguous()
+        && let Ok(values) = a.to_vec()
     {
-        return copy(a);
+        return Ok(Floats { values, shape: a.shape().to_vec() });
     }
     let py = obj.py();
-    let (asarray, float64) = numpy_functions(py)?;
+    let (asarray, array, float64) = numpy_functions(py)?;
     let arr = asarray.bind(py).call1((obj,)).map_err(|e| {
         err(format!("{what}: expected a float array of shape {expected}, got an object numpy cannot read ({e})"))
     })?;
@@ -71,7 +75,7 @@ pub fn float_array(obj: &Bound<'_, PyAny>, what: &str, expected: &str, err: fn(S
     let kwargs = PyDict::new(py);
     kwargs.set_item("dtype", float64.bind(py))?;
     kwargs.set_item("order", "C")?;
-    let converted = asarray.bind(py).call((arr,), Some(&kwargs))?;
+    let converted = array.bind(py).call((arr,), Some(&kwargs))?;
     let typed = converted
         .cast_into::<PyArrayDyn<f64>>()
         .map_err(|_| err(format!("{what}: expected a float array of shape {expected}")))?;
