@@ -51,6 +51,32 @@ impl<T: RealField + Copy> DynSolution<T> {
     pub fn q(&self) -> &[T] {
         &self.q[..self.dof]
     }
+
+    /// As [`Solution::evaluate`]: the solution `q` would be for `target` (its tool pose and errors, no
+    /// iterations), for example the seed when a solve refused an unreachable target. A non-finite `q`
+    /// gives non-finite errors.
+    ///
+    /// # Errors
+    /// [`KinError::LengthMismatch`] if `q` does not have one value per joint.
+    ///
+    /// ```
+    /// use kin_ik::{DynSolution, Target};
+    /// use nalgebra::Point3;
+    ///
+    /// let arm = kin_core::DynChain::from(kin_robots::excavator::<f64>());
+    /// let far = Target::Position(Point3::new(100.0, 0.0, 0.0));
+    /// let seed = [0.0, -0.8, 0.8, 0.0];
+    /// let sol = DynSolution::evaluate(&arm, &far, &seed)?;
+    /// assert_eq!((sol.q(), sol.iterations), (&seed[..], 0));
+    /// assert!(sol.position_error > 90.0);
+    /// # Ok::<(), kin_core::KinError>(())
+    /// ```
+    pub fn evaluate(chain: &DynChain<T>, target: &Target<T>, q: &[T]) -> Result<Self, KinError> {
+        if q.len() != chain.dof() {
+            return Err(KinError::LengthMismatch { what: "q", expected: chain.dof(), found: q.len() });
+        }
+        Ok(with_chain!(chain, c => DynSolution::from(&Solution::evaluate(c, target, SVector::from_column_slice(q)))))
+    }
 }
 
 impl<T: RealField + Copy, const N: usize> From<&Solution<T, N>> for DynSolution<T> {

@@ -170,19 +170,7 @@ fn solve(
         Err(DynIkError::NotConverged { best }) => Ok(Outcome::of(false, &best)),
         Err(DynIkError::Unreachable { .. }) => {
             // Nothing was iterated: the seed is the best there is, with its own errors.
-            let pose = chain.fk_matrix(seed).map_err(|e| e.to_string())?;
-            let e = target.error(&pose).component_mul(&target.weights());
-            let mut q = [0.0; MAX_DOF];
-            q[..seed.len()].copy_from_slice(seed);
-            Ok(Outcome {
-                q,
-                pose,
-                success: false,
-                position_error: e.fixed_rows::<3>(0).norm(),
-                orientation_error: e.fixed_rows::<3>(3).norm(),
-                iterations: 0,
-                restarts: 0,
-            })
+            Ok(Outcome::of(false, &DynSolution::evaluate(chain, target, seed).map_err(|e| e.to_string())?))
         }
         Err(other) => Err(other.to_string()),
     }

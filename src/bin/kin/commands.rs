@@ -182,10 +182,7 @@ fn ik(args: &IkArgs) -> Result<(), Failure> {
         Err(DynIkError::Unreachable { distance, reach }) => {
             eprintln!("target at {distance} m from the base is beyond the robot's reach of {reach} m");
             // The seed is the best there is: its errors are the distance to the target.
-            let pose = chain.fk_matrix(&seed)?;
-            let e = target.error(&pose).component_mul(&target.weights());
-            let errors = (e.fixed_rows::<3>(0).norm(), e.fixed_rows::<3>(3).norm());
-            (false, seed.clone(), errors.0, errors.1, 0)
+            report(false, &DynSolution::evaluate(chain, &target, &seed)?)
         }
         Err(other) => return Err(other.into()),
     };
