@@ -41,10 +41,6 @@ impl<const N: usize> ExportNames<N> {
     }
 }
 
-fn to_f64<T: RealField + Copy>(x: T) -> f64 {
-    x.to_subset().unwrap_or(f64::NAN)
-}
-
 /// `(roll, pitch, yaw)` with `R = Rz(yaw) Ry(pitch) Rx(roll)`, well-conditioned also near
 /// `pitch = ±pi/2`: the yaw is taken first and the rest read off `Rz(-yaw) R = Ry(pitch) Rx(roll)`.
 pub(crate) fn rpy(rot: &Rotation3<f64>) -> [f64; 3] {
@@ -131,7 +127,6 @@ pub fn to_urdf<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>) -> Stri
 /// # Ok::<(), kin_urdf::UrdfError>(())
 /// ```
 pub fn to_urdf_named<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, names: &ExportNames<N>) -> String {
-    let c = to_f64::<T>;
     let iso =
         |x: Isometry3<T>| nalgebra::try_convert::<Isometry3<T>, Isometry3<f64>>(x).unwrap_or(Isometry3::identity());
     let unbounded_slide =
@@ -148,24 +143,17 @@ pub fn to_urdf_named<T: RealField + Copy, const N: usize>(chain: &Chain<T, N>, n
     }
     fixed_joint(&mut out, "base_fixed_joint", &names.base_link, &link_names[0], &iso(*chain.base()));
     for (i, joint) in chain.joints().iter().enumerate() {
-        let row = match joint.kind() {
-            JointKind::Revolute => {
-                kin_core::Joint::revolute(c(joint.a()), c(joint.alpha()), c(joint.d()), c(joint.theta()))
-            }
-            JointKind::Prismatic => {
-                kin_core::Joint::prismatic(c(joint.a()), c(joint.alpha()), c(joint.theta()), c(joint.d()))
-            }
-        };
-        let kind = match (joint.kind(), joint.limits()) {
+        let row = joint.cast::<f64>();
+        let kind = match (row.kind(), row.limits()) {
             (JointKind::Revolute, Limits::Continuous) => "continuous",
             (JointKind::Revolute, Limits::Bounded { .. }) => "revolute",
             (JointKind::Prismatic, _) => "prismatic",
         };
-        let limit = match joint.limits() {
+        let limit = match row.limits() {
             Limits::Bounded { lower, upper } => {
-                format!("\n    <limit lower=\"{:?}\" upper=\"{:?}\" effort=\"0\" velocity=\"0\"/>", c(lower), c(upper))
+                format!("\n    <limit lower=\"{:?}\" upper=\"{:?}\" effort=\"0\" velocity=\"0\"/>", lower, upper)
             }
-            Limits::Continuous if joint.kind() == JointKind::Prismatic => {
+            Limits::Continuous if row.kind() == JointKind::Prismatic => {
                 "\n    <limit effort=\"0\" velocity=\"0\"/>".to_owned()
             }
             Limits::Continuous => String::new(),
