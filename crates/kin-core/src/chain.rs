@@ -17,12 +17,18 @@ use crate::{Joint, JointKind, KinError, Limits, SplitMix64};
 /// afterwards is a pure, total function of the chain and `q` that allocates nothing.
 ///
 /// # Contents
-/// - Building: [`Chain::new`], [`Chain::from_standard_dh`], [`Chain::with_base`], [`Chain::with_tool`].
+/// - Building: [`Chain::new`], [`Chain::from_standard_dh`], [`Chain::with_base`], [`Chain::with_tool`]
+///   (and their checked `try_` forms), [`Chain::append_tool`], [`Chain::cast`] (another scalar).
 /// - Forward kinematics: [`Chain::fk`], [`Chain::fk_matrix`], [`Chain::link_frames`],
 ///   [`Chain::transform_point`].
 /// - Jacobians: [`Chain::jacobian`], [`Chain::jacobian_in_tool_frame`], [`Chain::jacobian_at`],
 ///   [`Chain::position_jacobian`], [`Chain::fk_and_jacobian`], [`Chain::manipulability`].
-/// - Limits and size: [`Chain::within_limits`], [`Chain::clamp_to_limits`], [`Chain::reach_bound`].
+/// - Many configurations at once, on SIMD lanes: [`Chain::fk_batch`], [`Chain::jacobian_batch`],
+///   [`Chain::fk_and_jacobian_batch`].
+/// - Limits and size: [`Chain::within_limits`], [`Chain::clamp_to_limits`], [`Chain::limit_centres`],
+///   [`Chain::random_configuration`], [`Chain::reach_bound`].
+/// - Sized at run time: [`DynChain`](crate::DynChain) (with `std`) holds a chain of 1 to 12 joints
+///   behind the same methods on slices.
 ///
 /// ```
 /// use kin_core::{Chain, Dh, Joint, JointKind::Revolute};
