@@ -320,5 +320,16 @@ fn calibrate_recovers_a_perturbed_arm() {
     std::fs::write(&bad, "q1,q2,q3,q4,q5,q6,x,y,z\n0,0,0,0,0,nan,1,2,3\n").unwrap();
     refused(&["calibrate", "ur5", "--measurements", bad.to_str().unwrap(), "-o", o], "bad.csv");
     refused(&["calibrate", "ur5", "--measurements", "missing.csv", "-o", o], "missing.csv");
+    // The mask and the loss: a fixed parameter keeps its nominal value, so fixing the forearm's
+    // length (row 3's a) leaves a residual; Huber's loss still fits the rest.
+    let masked = json(&["calibrate", "ur5", "--measurements", m, "-o", o, "--json", "--fix", "a3,base.z"]);
+    assert!(masked["rms_after"].as_f64().unwrap() > 1e-5, "{masked}");
+    let fixed: Vec<&str> = masked["fixed"].as_array().unwrap().iter().filter_map(|f| f.as_str()).collect();
+    assert!(fixed.contains(&"a3") && fixed.contains(&"base.z"), "{masked}");
+    let robust = json(&["calibrate", "ur5", "--measurements", m, "-o", o, "--json", "--huber", "1e-4"]);
+    assert!(robust["rms_after"].as_f64().unwrap() < 1e-9, "{robust}");
+    refused(&["calibrate", "ur5", "--measurements", m, "-o", o, "--fix", "a9"], "a9");
+    refused(&["calibrate", "ur5", "--measurements", m, "-o", o, "--fix", "speed1"], "speed1");
+    refused(&["calibrate", "ur5", "--measurements", m, "-o", o, "--huber=-1"], "huber");
     std::fs::remove_dir_all(&dir).unwrap();
 }

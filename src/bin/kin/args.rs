@@ -58,6 +58,14 @@ pub enum Command {
         /// The calibrated robot file to write (.toml, or .json).
         #[arg(short, long, value_name = "CALIBRATED.toml")]
         output: String,
+        /// Keep a parameter at its nominal value, e.g. `d1`, `theta3`, `base.z`, `tool.rx`
+        /// (repeatable, or comma-separated). Rows are numbered from 1.
+        #[arg(long, value_name = "PARAM", value_delimiter = ',')]
+        fix: Vec<String>,
+        /// Huber's loss with this threshold (metres) instead of least squares: gross errors pull the
+        /// fit with a bounded force. A little above the noise's RMS, e.g. 0.15e-3.
+        #[arg(long, value_name = "METRES")]
+        huber: Option<f64>,
     },
     /// Write the chain as a robot file (toml, json) or a URDF.
     Convert {

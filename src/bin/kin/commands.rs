@@ -19,7 +19,9 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
         Command::Fk { robot, q } => fk(&robot, &q),
         Command::Jacobian { robot, q } => jacobian(&robot, &q),
         Command::Ik(args) => ik(&args),
-        Command::Calibrate { robot, measurements, output } => calibrate(&robot, &measurements, &output),
+        Command::Calibrate { robot, measurements, output, fix, huber } => {
+            calibrate(&robot, &measurements, &output, &fix, huber)
+        }
         Command::Convert { robot, to, output } => convert(&robot, to, output.as_deref()),
     }
 }
@@ -266,12 +268,34 @@ fn report(converged: bool, sol: &DynSolution<f64>) -> (bool, Vec<f64>, f64, f64,
 }
 
 /// `kin calibrate`: fit, write the calibrated robot file, print the report.
-fn calibrate(args: &RobotArgs, measurements: &str, output: &str) -> Result<(), Failure> {
+fn calibrate(
+    args: &RobotArgs,
+    measurements: &str,
+    output: &str,
+    fix: &[String],
+    huber: Option<f64>,
+) -> Result<(), Failure> {
     let robot = load(args)?;
+    let mut options = Options::default();
+    for name in fix {
+        let parameter =
+            name.trim().parse().map_err(|e: kin::calib::CalibError| Failure::BadInput(format!("--fix: {e}")))?;
+        options.fixed.push(parameter);
+    }
+    if let Some(delta) = huber {
+        if !(delta.is_finite() && delta > 0.0) {
+            return Err(Failure::BadInput(format!("--huber: expected a positive number of metres, got {delta}")));
+        }
+        options.loss = kin::calib::Loss::Huber { delta };
+    }
     let text = std::fs::read_to_string(measurements).map_err(|e| Failure::BadInput(format!("{measurements}: {e}")))?;
-    let in_file = |e: kin::calib::CalibError| Failure::BadInput(format!("{measurements}: {e}"));
+    // A mask's error names the flag; anything else is about the measurements.
+    let in_file = |e: kin::calib::CalibError| match e {
+        kin::calib::CalibError::NoSuchJoint { .. } => Failure::BadInput(format!("--fix: {e}")),
+        _ => Failure::BadInput(format!("{measurements}: {e}")),
+    };
     let table = kin::calib::read_csv(&text, robot.chain().dof()).map_err(in_file)?;
-    let (report, file) = with_chain!(robot.chain(), c => fit(c, &table, &robot).map_err(in_file)?);
+    let (report, file) = with_chain!(robot.chain(), c => fit(c, &table, &robot, &options).map_err(in_file)?);
     let written = if output.to_ascii_lowercase().ends_with(".json") { file.to_json()? + "\n" } else { file.to_toml()? };
     std::fs::write(output, written).map_err(|e| Failure::BadInput(format!("{output}: {e}")))?;
     if args.json {
@@ -288,8 +312,9 @@ fn fit<const N: usize>(
     chain: &Chain<f64, N>,
     table: &MeasurementTable,
     robot: &Robot,
+    options: &Options,
 ) -> Result<(Report, RobotFile), kin::calib::CalibError> {
-    let fit = kin::calib::calibrate(chain, &table.to_measurements::<N>()?, &Options::default())?;
+    let fit = kin::calib::calibrate(chain, &table.to_measurements::<N>()?, options)?;
     Ok((fit.report(), fit.to_robot_file_like(&robot.to_robot_file())))
 }
 
