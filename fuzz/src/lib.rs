@@ -11,6 +11,7 @@
 // `!(x <= limit)` is meant: it is true for NaN, which must take the same branch as a number too large.
 #![allow(clippy::neg_cmp_op_on_partial_ord)]
 
+pub mod calib_csv;
 pub mod chain_build;
 pub mod checks;
 pub mod ik_solve;
@@ -19,7 +20,7 @@ pub mod robot_file;
 pub mod urdf_load;
 
 /// The names of the fuzz targets, as in `fuzz_targets/` and `corpus/`.
-pub const TARGETS: [&str; 4] = ["urdf_load", "robot_file", "chain_build", "ik_solve"];
+pub const TARGETS: [&str; 5] = ["urdf_load", "robot_file", "chain_build", "ik_solve", "calib_csv"];
 
 /// Runs the check of the named target on one input.
 ///
@@ -31,6 +32,7 @@ pub fn check(target: &str, data: &[u8]) {
         "robot_file" => robot_file::check(data),
         "chain_build" => chain_build::check(data),
         "ik_solve" => ik_solve::check(data),
+        "calib_csv" => calib_csv::check(data),
         other => panic!("unknown fuzz target {other}"),
     }
 }

@@ -51,6 +51,11 @@ fn ik_solve() {
 }
 
 #[test]
+fn calib_csv() {
+    replay("calib_csv");
+}
+
+#[test]
 fn every_target_has_a_test() {
-    assert_eq!(kin_fuzz::TARGETS, ["urdf_load", "robot_file", "chain_build", "ik_solve"]);
+    assert_eq!(kin_fuzz::TARGETS, ["urdf_load", "robot_file", "chain_build", "ik_solve", "calib_csv"]);
 }
