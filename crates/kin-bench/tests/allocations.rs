@@ -137,6 +137,8 @@ fn dyn_chains_never_allocate() {
             let flat: Vec<f64> = q.iter().copied().cycle().take(70 * n).collect();
             let mut poses = vec![nalgebra::IsometryMatrix3::identity(); 70];
             assert_eq!(allocations(|| chain.fk_batch(&flat, &mut poses).unwrap()).0, 0, "dof {n} fk_batch");
+            let mut js = vec![0.0; 70 * 6 * n];
+            assert_eq!(allocations(|| chain.jacobian_batch(&flat, &mut js).unwrap()).0, 0, "dof {n} jacobian_batch");
             let target = Target::Pose(chain.fk(&q).unwrap());
             let (count, result) = allocations(|| solver.solve_dyn(&chain, &target, &centres).ok());
             assert_eq!(count, 0, "dof {n} solve_dyn: {count} allocations");

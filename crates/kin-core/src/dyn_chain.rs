@@ -1,6 +1,6 @@
 //! Chains whose number of joints is chosen at run time, over the const-generic [`Chain`].
 
-use nalgebra::{DMatrix, Dyn, Isometry3, IsometryMatrix3, Matrix, Point3, RealField, SVector, StorageMut};
+use nalgebra::{DMatrix, Dyn, Isometry3, IsometryMatrix3, Matrix, Point3, RealField, SMatrix, SVector, StorageMut};
 
 use crate::{Chain, Joint, KinError};
 
@@ -29,8 +29,8 @@ pub const MAX_DOF: usize = 12;
 ///   [`DynChain::try_with_base`], [`DynChain::try_with_tool`].
 /// - Forward kinematics: [`DynChain::fk`], [`DynChain::fk_matrix`], [`DynChain::fk_batch`], [`DynChain::link_frames`],
 ///   [`DynChain::link_frames_into`], [`DynChain::transform_point`].
-/// - Jacobians: [`DynChain::jacobian`], [`DynChain::jacobian_into`], [`DynChain::jacobian_in_tool_frame`],
-///   [`DynChain::manipulability`].
+/// - Jacobians: [`DynChain::jacobian`], [`DynChain::jacobian_into`], [`DynChain::jacobian_batch`],
+///   [`DynChain::jacobian_in_tool_frame`], [`DynChain::manipulability`].
 /// - Limits and size: [`DynChain::dof`], [`DynChain::joints`], [`DynChain::within_limits`],
 ///   [`DynChain::clamp_to_limits`], [`DynChain::limit_centres`], [`DynChain::reach_bound`].
 ///
@@ -263,6 +263,34 @@ fn fk_batch_sized<T: RealField + Copy, const N: usize>(
     Ok(())
 }
 
+fn jacobian_batch_sized<T: RealField + Copy, const N: usize>(
+    chain: &Chain<T, N>,
+    qs: &[T],
+    out: &mut [T],
+) -> Result<(), KinError> {
+    const CHUNK: usize = 64;
+    let m = qs.len() / N;
+    check_len("qs", m * N, qs.len())?;
+    check_len("out", m * 6 * N, out.len())?;
+    let mut buffer = [SVector::<T, N>::zeros(); CHUNK];
+    let mut js = [SMatrix::<T, 6, N>::zeros(); CHUNK];
+    for (values, slots) in qs.chunks(CHUNK * N).zip(out.chunks_mut(CHUNK * 6 * N)) {
+        let count = values.len() / N;
+        for (slot, q) in buffer.iter_mut().zip(values.chunks_exact(N)) {
+            *slot = SVector::from_column_slice(q);
+        }
+        chain.jacobian_batch(&buffer[..count], &mut js[..count])?;
+        for (slot, j) in slots.chunks_exact_mut(6 * N).zip(&js[..count]) {
+            for (r, row) in slot.chunks_exact_mut(N).enumerate() {
+                for (c, x) in row.iter_mut().enumerate() {
+                    *x = j[(r, c)];
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
 fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), KinError> {
     if expected == found { Ok(()) } else { Err(KinError::LengthMismatch { what, expected, found }) }
 }
@@ -376,6 +404,33 @@ impl<T: RealField + Copy> DynChain<T> {
     /// ```
     pub fn fk_batch(&self, qs: &[T], out: &mut [IsometryMatrix3<T>]) -> Result<(), KinError> {
         with_chain!(self, c => fk_batch_sized(c, qs, out))
+    }
+
+    /// [`Chain::jacobian_batch`]: the world-frame Jacobians of many configurations at once, on SIMD
+    /// lanes. `qs` holds the configurations one after another (`dof` values each), and `out` receives
+    /// their Jacobians one after another, each `6 * dof` values row by row (rows `vx, vy, vz, wx, wy,
+    /// wz`): the layouts of row-major `(m, dof)` and `(m, 6, dof)` arrays. Each equals
+    /// [`DynChain::jacobian`] to rounding. Allocates nothing (64 configurations at a time, through
+    /// buffers on the stack). A non-finite value spoils only its own Jacobian.
+    ///
+    /// # Errors
+    /// [`KinError::LengthMismatch`] naming `"qs"` (not a whole number of configurations) or `"out"`
+    /// (not `6 * dof` values per configuration); nothing is written then.
+    ///
+    /// ```
+    /// use kin_core::DynChain;
+    ///
+    /// let arm = DynChain::from(kin_core::Chain::<f64, 2>::new([kin_core::Joint::revolute(1.0, 0.0, 0.0, 0.0); 2])?);
+    /// let qs = [0.0, 0.0, 0.5, -0.5, 1.0, 0.2]; // three configurations
+    /// let mut js = [0.0; 3 * 6 * 2];
+    /// arm.jacobian_batch(&qs, &mut js)?;
+    /// let j1 = arm.jacobian(&qs[2..4])?; // 6 x 2
+    /// assert!((0..6).all(|r| (0..2).all(|c| (js[12 + 2 * r + c] - j1[(r, c)]).abs() < 1e-12)));
+    /// assert!(arm.jacobian_batch(&qs, &mut js[..30]).is_err());
+    /// # Ok::<(), kin_core::KinError>(())
+    /// ```
+    pub fn jacobian_batch(&self, qs: &[T], out: &mut [T]) -> Result<(), KinError> {
+        with_chain!(self, c => jacobian_batch_sized(c, qs, out))
     }
 
     /// [`Chain::link_frames`]: element i is the world pose of frame {i+1} (the tool not applied).

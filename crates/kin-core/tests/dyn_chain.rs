@@ -73,6 +73,17 @@ fn agrees<const N: usize>(joints: &[Joint<f64>], base: Isometry3<f64>, tool: Iso
             let scale = 1.0 + scalar.translation.vector.norm();
             assert!((pose.to_homogeneous() - scalar.to_homogeneous()).abs().max() < 1e-12 * scale);
         }
+        let mut js = vec![0.0; m * 6 * N];
+        dynamic.jacobian_batch(&flat, &mut js).unwrap();
+        for (jk, qk) in js.chunks_exact(6 * N).zip(flat.chunks_exact(N)) {
+            let scalar = sized.jacobian(&SVector::from_column_slice(qk));
+            let scale = 1.0 + scalar.abs().max();
+            for r in 0..6 {
+                for c in 0..N {
+                    assert!((jk[r * N + c] - scalar[(r, c)]).abs() < 1e-12 * scale, "row {r}, column {c}");
+                }
+            }
+        }
     }
     assert_eq!(Chain::<f64, N>::try_from(dynamic).unwrap(), sized);
 }
@@ -108,6 +119,15 @@ fn wrong_lengths_name_both_lengths() {
     assert_eq!(
         arm.fk_batch(&[0.0; 7], &mut frames),
         Err(KinError::LengthMismatch { what: "qs", expected: 6, found: 7 })
+    );
+    let mut js = [0.0; 2 * 18];
+    assert_eq!(
+        arm.jacobian_batch(&[0.0; 7], &mut js),
+        Err(KinError::LengthMismatch { what: "qs", expected: 6, found: 7 })
+    );
+    assert_eq!(
+        arm.jacobian_batch(&[0.0; 6], &mut js[..30]),
+        Err(KinError::LengthMismatch { what: "out", expected: 36, found: 30 })
     );
     assert_eq!(
         arm.link_frames_into(&[0.0; 3], &mut frames),

@@ -363,14 +363,20 @@ impl Robot {
         let q = joint_values(chain, q, "q", kin_error_string)?;
         let dof = chain.dof();
         let values = q.values();
-        let fill = |slot: &mut [f64], q: &[f64]| -> PyResult<()> {
-            let mut view = MatrixViewMut::from_slice_with_strides_generic(slot, Dyn(6), Dyn(dof), Dyn(dof), Dyn(1));
-            chain.jacobian_into(q, &mut view).map_err(from_core)
-        };
         match q.batch {
             None => {
                 let mut buf = [0.0; 6 * MAX_DOF];
-                fill(&mut buf[..6 * dof], values)?;
+                {
+                    // Row-major, as numpy lays out (6, dof).
+                    let mut view = MatrixViewMut::from_slice_with_strides_generic(
+                        &mut buf[..6 * dof],
+                        Dyn(6),
+                        Dyn(dof),
+                        Dyn(dof),
+                        Dyn(1),
+                    );
+                    chain.jacobian_into(values, &mut view).map_err(from_core)?;
+                }
                 Ok(PyArray2::from_array(py, &view2(&buf[..6 * dof], 6, dof)?).into_any())
             }
             Some(m) => {
@@ -378,12 +384,8 @@ impl Robot {
                 {
                     let mut write = out.readwrite();
                     let slots = write.as_slice_mut().map_err(|e| kin_error(e.to_string()))?;
-                    py.detach(|| {
-                        for (slot, q) in slots.chunks_exact_mut(6 * dof).zip(values.chunks_exact(dof)) {
-                            fill(slot, q)?;
-                        }
-                        Ok::<(), PyErr>(())
-                    })?;
+                    // kin-core's SIMD batch, written row-major as numpy lays out (m, 6, dof).
+                    py.detach(|| chain.jacobian_batch(values, slots)).map_err(from_core)?;
                 }
                 Ok(out.into_any())
             }
