@@ -127,12 +127,22 @@ impl MeasurementTable {
             .map(|(_, v)| {
                 let q = SVector::<f64, N>::from_fn(|i, _| v[i]);
                 let position = Point3::new(v[N], v[N + 1], v[N + 2]);
-                let orientation = self
-                    .poses
-                    .then(|| UnitQuaternion::new_normalize(Quaternion::new(v[N + 6], v[N + 3], v[N + 4], v[N + 5])));
+                let orientation =
+                    self.poses.then(|| normalised(Quaternion::new(v[N + 6], v[N + 3], v[N + 4], v[N + 5])));
                 Measurement { q, position, orientation }
             })
             .collect())
+    }
+}
+
+/// `q` of unit length, for any finite `q` that is not zero: components so large that the squared
+/// norm overflows, or so small that it underflows, are first divided by the largest of them.
+fn normalised(q: Quaternion<f64>) -> UnitQuaternion<f64> {
+    let n2 = q.norm_squared();
+    if n2.is_finite() && n2 >= f64::MIN_POSITIVE {
+        UnitQuaternion::new_normalize(q)
+    } else {
+        UnitQuaternion::new_normalize(q / q.coords.amax())
     }
 }
 

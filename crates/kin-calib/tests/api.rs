@@ -62,6 +62,24 @@ fn csv_round_trips() {
     }
 }
 
+/// Found by the `calib_csv` fuzz target: a quaternion with a component near `f64::MAX` (or all of
+/// them tiny) overflowed (underflowed) its squared norm, and normalising gave a zero "unit"
+/// quaternion. Any finite, non-zero quaternion is now scaled before it is normalised.
+#[test]
+fn quaternions_at_the_ends_of_the_range_normalise() {
+    let header = "q1,x,y,z,qx,qy,qz,qw\n";
+    for (row, expected) in [
+        ("0,0,0,0,0.9,-0.15e308,0.2,0.1\n", [0.0, -1.0, 0.0, 0.0]),
+        ("0,0,0,0,1e-170,0,0,1e-170\n", [core::f64::consts::FRAC_1_SQRT_2, 0.0, 0.0, core::f64::consts::FRAC_1_SQRT_2]),
+        ("0,0,0,0,0,0,0,4e-320\n", [0.0, 0.0, 0.0, 1.0]),
+    ] {
+        let m = read_csv(&format!("{header}{row}"), 1).unwrap().to_measurements::<1>().unwrap();
+        let c = m[0].orientation.unwrap().coords;
+        assert!((c.norm() - 1.0).abs() < 1e-15, "{row}: norm {}", c.norm());
+        assert!(c.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-12), "{row}: {c:?}");
+    }
+}
+
 #[test]
 fn bad_measurements_and_options_are_typed_errors() {
     let nominal = kin_robots::ur5::<f64>();
