@@ -6,15 +6,18 @@ mod error;
 mod model;
 mod solutions;
 mod subproblems;
+mod turns;
 
-use kin_core::{Chain, JointKind, Limits};
+use kin_core::{Chain, Limits};
 use kin_ik::{IkError, IkSolver, Observer, Settings, Solution, Target};
 use nalgebra::{Isometry3, Matrix3, Point3, RealField, SMatrix, SVector, Vector3};
 
 pub use error::NotSolvable;
 pub use solutions::{CAPACITY, Solutions};
 
-use model::{Buf, Position3, Prepared6, detect_position, detect6, model, solve_position, solve6};
+use model::{Buf, Model, Position3, Prepared6, detect_position, detect6, model, solve_position, solve6};
+use subproblems::{Root, rotate};
+use turns::Window;
 
 /// The default tolerance of [`Analytic::new`]: axes this close (metres, and radians of angle) to
 /// meeting or to parallel count as a family member, solved in closed form on the snapped chain and
@@ -91,6 +94,11 @@ pub struct Analytic<T: nalgebra::Scalar, const N: usize> {
     position: Option<PositionPlan<T>>,
     tolerance: T,
     settings: Settings,
+    /// Each joint's limits.
+    windows: [Window<T>; N],
+    /// Every joint's axis and the tool pose at `q = 0`: joints locked after the free ones move only
+    /// the tool, by these axes.
+    rest: Model<T, N>,
 }
 
 fn cv<T: RealField + Copy>(x: f64) -> T {
@@ -211,7 +219,15 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                 reason: "no three joints whose first two or last two axes meet or are parallel (a 3-joint position family)",
             });
         }
-        Ok(Analytic { chain: chain.clone(), pose, position, tolerance: tol, settings: Settings::default() })
+        Ok(Analytic {
+            chain: chain.clone(),
+            pose,
+            position,
+            tolerance: tol,
+            settings: Settings::default(),
+            windows: chain.joints().map(|j| Window::of(&j)),
+            rest: model(chain, &core::array::from_fn(|i| i), &SVector::zeros()),
+        })
     }
 
     /// The configuration with the free joints at 0 and the others at `v`.
@@ -355,8 +371,8 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
         let prepared = match plan.fixed {
             // Only the tool moves with joints locked after the free ones.
             Some(f) if N > 6 => {
-                let tool = self.chain.fk_matrix(&Self::masked(seed, &plan.free));
-                f.with_tool(*tool.rotation.matrix(), tool.translation.vector)
+                let (tr, tp) = self.tool_at(&plan.free, seed, true);
+                f.with_tool(tr, tp)
             }
             Some(f) => f,
             None => match detect6(&model(&self.chain, &plan.free, &Self::masked(seed, &plan.free)), self.tolerance) {
@@ -366,8 +382,18 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
         };
         let mseed = plan.free.map(|i| seed[i]);
         let mut buf = Buf::new([T::zero(); 6]);
-        let tight = solve6(&prepared, r, p, &mseed, &mut buf);
         let polish = prepared.deviation > exact();
+        // Each value is moved to its equivalent nearest the seed as soon as it is found, and a branch
+        // dropped as soon as one has none within the limits (widened by what a check's polish may
+        // move it: the strict limits come at the end); a polished branch only at the end.
+        let win: [Window<T>; 6] = if polish {
+            [Window::any(); 6]
+        } else if prepared.reversed.is_some() {
+            core::array::from_fn(|k| self.windows[plan.free[5 - k]].negated().widened(nudge()))
+        } else {
+            core::array::from_fn(|k| self.windows[plan.free[k]].widened(nudge()))
+        };
+        let tight = solve6(&prepared, r, p, &mseed, &win, &mut buf);
         for m in buf.as_slice() {
             let mut q = *seed;
             for (k, &i) in plan.free.iter().enumerate() {
@@ -386,9 +412,58 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                     q = polished;
                 }
             }
-            if self.wrap(&mut q, seed) {
-                out.push_unique(q, same());
+            self.keep(q, seed, &plan.free, polish, tight || polish, out);
+        }
+    }
+
+    /// The tool pose at `seed` with the free joints at 0, when every locked joint comes after them:
+    /// the locked joints' motions about their axes at `q = 0` (product of exponentials). The rotation
+    /// only if `rotation` (else that of `q = 0`).
+    fn tool_at(&self, free: &[usize], seed: &SVector<T, N>, rotation: bool) -> (Matrix3<T>, Vector3<T>) {
+        let (mut r, mut p) = (self.rest.tool_r, self.rest.tool_p);
+        for i in (0..N).rev().filter(|i| !free.contains(i)) {
+            let a = &self.rest.axes[i];
+            if a.prismatic {
+                p += a.h * seed[i];
+            } else {
+                let t = Root::of(seed[i]);
+                if rotation {
+                    r = Matrix3::from_columns(&[0, 1, 2].map(|c| rotate(&a.h, &t, &r.column(c).into_owned())));
+                }
+                p = a.o + rotate(&a.h, &t, &(p - a.o));
             }
+        }
+        (r, p)
+    }
+
+    /// Adds `q` unless one of its `free` joints lies outside the limits (the others are the seed's,
+    /// within them). Such a joint is first moved by whole turns to its equivalent nearest `seed` (see
+    /// [`Window::nearest`]): every one when `unwrapped`, else only one outside the limits (the closed
+    /// forms wrap each value as they find it, within limits widened by a margin). `check`: unless
+    /// `out` holds it already (only a near-double root or a polish can give one solution twice:
+    /// distinct roots are otherwise at least 1e-3 apart).
+    fn keep(
+        &self,
+        mut q: SVector<T, N>,
+        seed: &SVector<T, N>,
+        free: &[usize],
+        unwrapped: bool,
+        check: bool,
+        out: &mut Solutions<T, N>,
+    ) {
+        for &i in free {
+            let w = &self.windows[i];
+            if unwrapped || !w.holds(q[i]) {
+                match w.nearest(q[i], seed[i]) {
+                    Some(v) => q[i] = v,
+                    None => return,
+                }
+            }
+        }
+        if check {
+            out.push_unique(q, same());
+        } else {
+            out.push(q);
         }
     }
 
@@ -436,9 +511,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
 
     fn position_at(&self, plan: &PositionPlan<T>, p: &Vector3<T>, seed: &SVector<T, N>, out: &mut Solutions<T, N>) {
         let (prepared, x, dev) = match plan.fixed {
-            Some((pr, _, dev)) if N > 3 => {
-                (pr, self.chain.fk_matrix(&Self::masked(seed, &plan.free)).translation.vector, dev)
-            }
+            Some((pr, _, dev)) if N > 3 => (pr, self.tool_at(&plan.free, seed, false).1, dev),
             Some(f) => f,
             None => {
                 let m = model(&self.chain, &plan.free, &Self::masked(seed, &plan.free));
@@ -448,13 +521,18 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                 }
             }
         };
-        let mut buf = Buf::new([T::zero(); 3]);
-        let tight = solve_position(&prepared, &x, p, plan.free.map(|i| seed[i]), &mut buf);
+        let mut buf = Buf::new([Root::travel(T::zero()); 3]);
         let polish = dev > exact();
+        let win: [Window<T>; 3] = if polish {
+            [Window::any(); 3]
+        } else {
+            core::array::from_fn(|k| self.windows[plan.free[k]].widened(nudge()))
+        };
+        let tight = solve_position(&prepared, &x, p, plan.free.map(|i| seed[i]), &win, &mut buf);
         for m in buf.as_slice() {
             let mut q = *seed;
             for (k, &i) in plan.free.iter().enumerate() {
-                q[i] = m[k];
+                q[i] = m[k].t;
             }
             if polish {
                 if !self.polish(&[], &mut q, &Matrix3::identity(), Some(p), Some(&plan.free)) {
@@ -468,9 +546,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                     q = polished;
                 }
             }
-            if self.wrap(&mut q, seed) {
-                out.push_unique(q, same());
-            }
+            self.keep(q, seed, &plan.free, polish, tight || polish, out);
         }
     }
 
@@ -560,31 +636,6 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
         }
     }
 
-    /// Moves every revolute joint by whole turns to its equivalent nearest `seed` within the limits;
-    /// `false` if some joint has no equivalent within them.
-    fn wrap(&self, q: &mut SVector<T, N>, seed: &SVector<T, N>) -> bool {
-        let turn = T::two_pi();
-        for (i, joint) in self.chain.joints().iter().enumerate() {
-            let limits = joint.limits();
-            if !q[i].is_finite() {
-                return false;
-            }
-            if joint.kind() == JointKind::Prismatic {
-                if !limits.contains(q[i]) {
-                    return false;
-                }
-                continue;
-            }
-            let x = q[i] + ((seed[i] - q[i]) / turn).round() * turn;
-            let candidates = if seed[i] >= x { [x, x + turn, x - turn] } else { [x, x - turn, x + turn] };
-            match candidates.into_iter().find(|&c| limits.contains(c)) {
-                Some(c) => q[i] = c,
-                None => return false,
-            }
-        }
-        true
-    }
-
     /// Solutions with the locked joint `lock` at `v` (the others at the seed's values).
     fn all_with(&self, target: &Goal<T>, seed: &SVector<T, N>, lock: Option<(usize, T)>) -> Solutions<T, N> {
         let mut s = *seed;
@@ -664,10 +715,10 @@ fn tail_locked(free: &[usize]) -> bool {
 
 fn family_of<T: RealField + Copy>(p: &Prepared6<T>) -> Family {
     match (&p.family, p.reversed.is_some()) {
-        (model::Pose6::Wrist { .. }, false) => Family::SphericalWrist,
-        (model::Pose6::Wrist { .. }, true) => Family::SphericalShoulder,
-        (model::Pose6::Parallel { .. }, false) => Family::ThreeParallel,
-        (model::Pose6::Parallel { .. }, true) => Family::ThreeParallelReversed,
+        (model::Pose6::Wrist(_), false) => Family::SphericalWrist,
+        (model::Pose6::Wrist(_), true) => Family::SphericalShoulder,
+        (model::Pose6::Parallel(_), false) => Family::ThreeParallel,
+        (model::Pose6::Parallel(_), true) => Family::ThreeParallelReversed,
     }
 }
 

@@ -9,7 +9,10 @@
 use kin_core::{Chain, JointKind};
 use nalgebra::{Matrix3, Point3, RealField, SVector, Vector3};
 
-use crate::subproblems::{Roots, note, or_seed, quadratic, rotate, rotation, rounding_slack, sp1, sp3, sp4};
+use crate::subproblems::{
+    Root, Roots, Sp3, Sp4, note, or_seed, quadratic, rotate, rounding_slack, sp1, sp1_angle, sp3, sp4,
+};
+use crate::turns::Window;
 
 /// A joint axis at the reference configuration: a point on it, its unit direction, its kind.
 #[derive(Debug, Clone, Copy)]
@@ -210,45 +213,53 @@ pub(crate) fn slack_for<T: RealField + Copy>(dev: T) -> T {
 
 /// `M(t) x` for one axis.
 #[inline(always)]
-fn apply<T: RealField + Copy>(a: &Axis<T>, t: T, x: &Vector3<T>) -> Vector3<T> {
-    if a.prismatic { x + a.h * t } else { a.o + rotate(&a.h, t.sin_cos(), &(x - a.o)) }
+fn apply<T: RealField + Copy>(a: &Axis<T>, t: &Root<T>, x: &Vector3<T>) -> Vector3<T> {
+    if a.prismatic { x + a.h * t.t } else { a.o + rotate(&a.h, t, &(x - a.o)) }
 }
 
 /// `M(t)^-1 x` for one axis.
 #[inline(always)]
-fn unapply<T: RealField + Copy>(a: &Axis<T>, t: T, x: &Vector3<T>) -> Vector3<T> {
-    apply(a, -t, x)
+fn unapply<T: RealField + Copy>(a: &Axis<T>, t: &Root<T>, x: &Vector3<T>) -> Vector3<T> {
+    apply(a, &t.neg(), x)
 }
 
-/// Every `(q1, q2, q3)` with `M_1 M_2 M_3 x = p` on the snapped problem; `seed` fills continua.
-/// Returns whether a root was near a double root (a cosine within 1e-6 of ±1).
+/// Every `(q1, q2, q3)` with `M_1 M_2 M_3 x = p` on the snapped problem, each value moved by whole
+/// turns to its equivalent nearest `seed` within `win` (see [`Window::nearest`]; a branch is dropped
+/// as soon as one of its values has none); `seed` also fills continua. Returns whether a root was
+/// near a double root (a cosine within 1e-6 of ±1).
 pub(crate) fn solve_position<T: RealField + Copy>(
     pr: &Position3<T>,
     x: &Vector3<T>,
     p: &Vector3<T>,
     seed: [T; 3],
-    out: &mut Buf<[T; 3], 4>,
+    win: &[Window<T>],
+    out: &mut Buf<[Root<T>; 3], 4>,
 ) -> bool {
     let [a1, a2, a3] = &pr.ax;
     let sl = pr.slack;
     let mut tight = false;
+    let fit = |k: usize, r: &Root<T>| win[k].nearest(r.t, seed[k]).map(|t| Root { t, ..*r });
+    let fill = |k: usize| Root::of(seed[k]);
     match pr.case {
         PositionCase::FirstMeetsSecond => {
             let s = a1.o;
-            let rho = (p - s).norm();
+            let ps = p - s;
+            let rho = ps.norm();
             let q3s = if a3.prismatic {
                 let xs = x - s;
                 note(quadratic(a3.h.dot(&xs), xs.norm_squared() - rho * rho, sl), &mut tight)
             } else {
                 or_seed(sp3(&a3.h, &(x - a3.o), &(s - a3.o), rho, sl), seed[2], &mut tight)
             };
-            for &q3 in q3s.as_slice() {
-                let y = apply(a3, q3, x) - s;
-                let q2s = or_seed(sp4(&a1.h, &a2.h, &y, a1.h.dot(&(p - s)), sl), seed[1], &mut tight);
-                for &q2 in q2s.as_slice() {
-                    let z = rotate(&a2.h, q2.sin_cos(), &y);
-                    let q1 = sp1(&a1.h, &z, &(p - s)).unwrap_or(seed[0]);
-                    out.push([q1, q2, q3]);
+            for q3 in q3s.as_slice().iter().filter_map(|r| fit(2, r)) {
+                let y = apply(a3, &q3, x) - s;
+                let q2s = or_seed(sp4(&a1.h, &a2.h, &y, a1.h.dot(&ps), sl), seed[1], &mut tight);
+                for q2 in q2s.as_slice().iter().filter_map(|r| fit(1, r)) {
+                    let z = rotate(&a2.h, &q2, &y);
+                    let q1 = sp1(&a1.h, &z, &ps).unwrap_or_else(|| fill(0));
+                    if let Some(q1) = fit(0, &q1) {
+                        out.push([q1, q2, q3]);
+                    }
                 }
             }
         }
@@ -262,27 +273,33 @@ pub(crate) fn solve_position<T: RealField + Copy>(
                 or_seed(sp3(&a1.h, &(s - a1.o), &(p - a1.o), rho, sl), seed[0], &mut tight)
             };
             let xs = x - s;
-            for &q1 in q1s.as_slice() {
-                let p1 = unapply(a1, q1, p) - s;
-                let q3s = or_seed(sp4(&a2.h, &a3.h, &xs, a2.h.dot(&p1), sl), seed[2], &mut tight);
-                for &q3 in q3s.as_slice() {
-                    let z = rotate(&a3.h, q3.sin_cos(), &xs);
-                    let q2 = sp1(&a2.h, &z, &p1).unwrap_or(seed[1]);
-                    out.push([q1, q2, q3]);
+            let q3 = Sp4::new(&a2.h, &a3.h, &xs);
+            for q1 in q1s.as_slice().iter().filter_map(|r| fit(0, r)) {
+                let p1 = unapply(a1, &q1, p) - s;
+                let q3s = or_seed(q3.solve(a2.h.dot(&p1), sl), seed[2], &mut tight);
+                for q3 in q3s.as_slice().iter().filter_map(|r| fit(2, r)) {
+                    let z = rotate(&a3.h, &q3, &xs);
+                    let q2 = sp1(&a2.h, &z, &p1).unwrap_or_else(|| fill(1));
+                    if let Some(q2) = fit(1, &q2) {
+                        out.push([q1, q2, q3]);
+                    }
                 }
             }
         }
         PositionCase::SecondParallelThird => {
             let h = a2.h;
             let q1s = or_seed(sp4(&(p - a1.o), &a1.h, &h, h.dot(&(x - a1.o)), sl), seed[0], &mut tight);
-            for &q1 in q1s.as_slice() {
-                let p1 = unapply(a1, q1, p);
+            let q3 = Sp3::new(&a3.h, &(x - a3.o), &(a2.o - a3.o));
+            for q1 in q1s.as_slice().iter().filter_map(|r| fit(0, r)) {
+                let p1 = unapply(a1, &q1, p);
                 let rho = (p1 - a2.o).norm();
-                let q3s = or_seed(sp3(&a3.h, &(x - a3.o), &(a2.o - a3.o), rho, sl), seed[2], &mut tight);
-                for &q3 in q3s.as_slice() {
-                    let y = apply(a3, q3, x);
-                    let q2 = sp1(&h, &(y - a2.o), &(p1 - a2.o)).unwrap_or(seed[1]);
-                    out.push([q1, q2, q3]);
+                let q3s = or_seed(q3.solve(rho, sl), seed[2], &mut tight);
+                for q3 in q3s.as_slice().iter().filter_map(|r| fit(2, r)) {
+                    let y = apply(a3, &q3, x);
+                    let q2 = sp1(&h, &(y - a2.o), &(p1 - a2.o)).unwrap_or_else(|| fill(1));
+                    if let Some(q2) = fit(1, &q2) {
+                        out.push([q1, q2, q3]);
+                    }
                 }
             }
         }
@@ -290,18 +307,20 @@ pub(crate) fn solve_position<T: RealField + Copy>(
             let h = a1.h;
             let q3s = if a3.prismatic {
                 // h . (x + t h3) = h . p.
-                Roots::one(h.dot(&(p - x)) / h.dot(&a3.h))
+                Roots::one(Root::travel(h.dot(&(p - x)) / h.dot(&a3.h)))
             } else {
                 or_seed(sp4(&h, &a3.h, &(x - a3.o), h.dot(&(p - a3.o)), sl), seed[2], &mut tight)
             };
             let rho = (p - a1.o).norm();
-            for &q3 in q3s.as_slice() {
-                let y = apply(a3, q3, x);
+            for q3 in q3s.as_slice().iter().filter_map(|r| fit(2, r)) {
+                let y = apply(a3, &q3, x);
                 let q2s = or_seed(sp3(&a2.h, &(y - a2.o), &(a1.o - a2.o), rho, sl), seed[1], &mut tight);
-                for &q2 in q2s.as_slice() {
-                    let z = apply(a2, q2, &y) - a1.o;
-                    let q1 = sp1(&h, &z, &(p - a1.o)).unwrap_or(seed[0]);
-                    out.push([q1, q2, q3]);
+                for q2 in q2s.as_slice().iter().filter_map(|r| fit(1, r)) {
+                    let z = apply(a2, &q2, &y) - a1.o;
+                    let q1 = sp1(&h, &z, &(p - a1.o)).unwrap_or_else(|| fill(0));
+                    if let Some(q1) = fit(0, &q1) {
+                        out.push([q1, q2, q3]);
+                    }
                 }
             }
         }
@@ -309,13 +328,45 @@ pub(crate) fn solve_position<T: RealField + Copy>(
     tight
 }
 
-/// How a 6-joint pose problem decomposes.
+/// How a 6-joint pose problem decomposes, with what does not depend on the target prepared.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Pose6<T: nalgebra::Scalar> {
     /// Axes 4, 5, 6 revolute and meeting in `w`; the position of `w` is a 3-joint problem.
-    Wrist { position: Position3<T>, w: Vector3<T>, h: [Vector3<T>; 3], e6: Vector3<T> },
+    Wrist(Wrist<T>),
     /// Axes 2, 3, 4 parallel (along `ax[1].h`), axes 5 and 6 meeting in `p56`; all revolute.
-    Parallel { ax: [Axis<T>; 6], p56: Vector3<T>, e: Vector3<T> },
+    Parallel(Parallel<T>),
+}
+
+/// The spherical wrist family (Pieper's decoupling).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Wrist<T: nalgebra::Scalar> {
+    pub position: Position3<T>,
+    /// The wrist centre.
+    pub w: Vector3<T>,
+    /// Axes 4, 5, 6.
+    pub h: [Vector3<T>; 3],
+    /// A unit vector normal to axis 6 (subproblem 1 for `q6`).
+    pub e6: Vector3<T>,
+    /// `q5` from `h4 . R(h5, q5) h6 = h4 . t6`.
+    pub q5: Sp4<T>,
+}
+
+/// The three-parallel-axes family (the UR arms).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Parallel<T: nalgebra::Scalar> {
+    /// The snapped axes (2, 3 and 4 along one direction).
+    pub ax: [Axis<T>; 6],
+    /// Where axes 5 and 6 meet.
+    pub p56: Vector3<T>,
+    /// A unit vector normal to the parallel axes.
+    pub e: Vector3<T>,
+    /// `q5` from `h . R(h5, q5) h6 = h . g h6`.
+    pub q5: Sp4<T>,
+    /// `q3` from `|R(h3, q3) (o4 - o3) - (o2 - o3)| = |z|`.
+    pub q3: Sp3<T>,
+    /// The signs of axes 3 and 4 along axis 2.
+    pub s3: T,
+    pub s4: T,
 }
 
 /// A 6-joint problem ready to solve: the family, the tool pose of the model it is written for, and,
@@ -353,7 +404,9 @@ fn detect_forward<T: RealField + Copy>(m: &Model<T, 6>, tol: T) -> Option<(Pose6
         && dev <= tol
         && let Some((position, pdev)) = detect_position(&[ax[0], ax[1], ax[2]], tol)
     {
-        let fam = Pose6::Wrist { position, w, h: [ax[3].h, ax[4].h, ax[5].h], e6: normal_to(&ax[5].h) };
+        let h = [ax[3].h, ax[4].h, ax[5].h];
+        let q5 = Sp4::new(&h[0], &h[1], &h[2]);
+        let fam = Pose6::Wrist(Wrist { position, w, h, e6: normal_to(&h[2]), q5 });
         best = Some((fam, dev.max(pdev)));
     }
     if revolute(0..6) {
@@ -370,7 +423,16 @@ fn detect_forward<T: RealField + Copy>(m: &Model<T, 6>, tol: T) -> Option<(Pose6
                 let mut s = *ax;
                 s[2].h = h * sign(h.dot(&ax[2].h));
                 s[3].h = h * sign(h.dot(&ax[3].h));
-                best = Some((Pose6::Parallel { ax: s, p56, e: normal_to(&h) }, dev));
+                let family = Parallel {
+                    ax: s,
+                    p56,
+                    e: normal_to(&h),
+                    q5: Sp4::new(&h, &s[4].h, &s[5].h),
+                    q3: Sp3::new(&s[2].h, &(s[3].o - s[2].o), &(s[1].o - s[2].o)),
+                    s3: sign(h.dot(&s[2].h)),
+                    s4: sign(h.dot(&s[3].h)),
+                };
+                best = Some((Pose6::Parallel(family), dev));
             }
         }
     }
@@ -402,13 +464,16 @@ pub(crate) fn detect6<T: RealField + Copy>(m: &Model<T, 6>, tol: T) -> Option<Pr
     }
 }
 
-/// Every 6-joint solution of the target `(r, p)` (model order, model joint values); `seed` (model
-/// order) fills continua. Returns whether a root was near a double root.
+/// Every 6-joint solution of the target `(r, p)` (model order, model joint values), each value moved
+/// by whole turns to its equivalent nearest `seed` within `win` (model order; a branch is dropped as
+/// soon as one of its values has none); `seed` also fills continua. Returns whether a root was near a
+/// double root.
 pub(crate) fn solve6<T: RealField + Copy>(
     pr: &Prepared6<T>,
     r: &Matrix3<T>,
     p: &Vector3<T>,
     seed: &[T; 6],
+    win: &[Window<T>; 6],
     out: &mut Buf<[T; 6], 8>,
 ) -> bool {
     let mut tight = false;
@@ -425,61 +490,86 @@ pub(crate) fn solve6<T: RealField + Copy>(
     // The rotation all six joints make: R(q) = R_1 ... R_6, with R(q) R(q0) = R.
     let rt = r * pr.tool_r.transpose();
     let sl = slack_for(pr.deviation);
+    let fit = |k: usize, x: &Root<T>| win[k].nearest(x.t, seed[k]).map(|t| Root { t, ..*x });
+    let fill = |k: usize| Root::of(seed[k]);
     match &pr.family {
-        Pose6::Wrist { position, w, h, e6 } => {
-            let pw = rt * (w - pr.tool_p) + p;
-            let mut pos = Buf::new([T::zero(); 3]);
-            let position = Position3 { slack: sl, ..*position };
-            tight |= solve_position(&position, w, &pw, [seed[0], seed[1], seed[2]], &mut pos);
+        Pose6::Wrist(wr) => {
+            let pw = rt * (wr.w - pr.tool_p) + p;
+            let mut pos = Buf::new([Root::travel(T::zero()); 3]);
+            let position = Position3 { slack: sl, ..wr.position };
+            tight |= solve_position(&position, &wr.w, &pw, [seed[0], seed[1], seed[2]], &win[..3], &mut pos);
+            let [h4, h5, h6] = &wr.h;
+            // What the wrist must turn h6 and e6 into, seen before joint 1.
+            let (v6, ve) = (rt * h6, rt * wr.e6);
             for q in pos.as_slice() {
-                let mut r123 = Matrix3::<T>::identity();
-                for (a, &t) in position.ax.iter().zip(q) {
-                    if !a.prismatic {
-                        r123 *= rotation(&a.h, t.sin_cos());
-                    }
-                }
-                let r36 = r123.transpose() * rt;
-                let [h4, h5, h6] = h;
-                let t6 = r36 * h6;
-                for &q5 in or_seed(sp4(h4, h5, h6, h4.dot(&t6), sl), seed[4], &mut tight).as_slice() {
-                    let q4 = sp1(h4, &rotate(h5, q5.sin_cos(), h6), &t6).unwrap_or(seed[3]);
-                    let r4 = rotation(h4, q4.sin_cos());
+                // R_123^T v, and R_36 = R_123^T R_t.
+                let back = |v: &Vector3<T>| {
+                    position
+                        .ax
+                        .iter()
+                        .zip(q)
+                        .fold(*v, |v, (a, t)| if a.prismatic { v } else { rotate(&a.h, &t.neg(), &v) })
+                };
+                let (t6, te) = (back(&v6), back(&ve));
+                let q5s = or_seed(wr.q5.solve(h4.dot(&t6), sl), seed[4], &mut tight);
+                for q5 in q5s.as_slice() {
+                    let Some(q4) = fit(3, &sp1(h4, &rotate(h5, q5, h6), &t6).unwrap_or_else(|| fill(3))) else {
+                        continue;
+                    };
+                    let t4 = rotate(h4, &q4.neg(), &t6);
                     // Subproblem 4's acos resolves q5 only to sqrt(eps) near a double root (q5 near
                     // 0); with q4 known, subproblem 1 (an atan2 of a cross and a dot product) gets it
                     // to rounding on the same branch.
-                    let q5 = sp1(h5, h6, &(r4.transpose() * t6)).unwrap_or(q5);
-                    let r45 = r4 * rotation(h5, q5.sin_cos());
-                    let q6 = sp1(h6, e6, &(r45.transpose() * r36 * e6)).unwrap_or(seed[5]);
-                    out.push([q[0], q[1], q[2], q4, q5, q6]);
+                    let Some(q5) = fit(4, &if q5s.steep { sp1(h5, h6, &t4).unwrap_or(*q5) } else { *q5 }) else {
+                        continue;
+                    };
+                    let q6 =
+                        sp1_angle(h6, &wr.e6, &rotate(h5, &q5.neg(), &rotate(h4, &q4.neg(), &te))).unwrap_or(seed[5]);
+                    if let Some(q6) = win[5].nearest(q6, seed[5]) {
+                        out.push([q[0].t, q[1].t, q[2].t, q4.t, q5.t, q6]);
+                    }
                 }
             }
         }
-        Pose6::Parallel { ax, p56, e } => {
+        Pose6::Parallel(pa) => {
+            let ax = &pa.ax;
             let h = ax[1].h;
             let (o1, o2, o3, o4) = (ax[0].o, ax[1].o, ax[2].o, ax[3].o);
             let (h1, h3, h5, h6) = (ax[0].h, ax[2].h, ax[4].h, ax[5].h);
-            let s3 = sign(h.dot(&h3));
-            let s4 = sign(h.dot(&ax[3].h));
-            let pw = rt * (p56 - pr.tool_p) + p;
-            for &q1 in or_seed(sp4(&(pw - o1), &h1, &h, h.dot(&(p56 - o1)), sl), seed[0], &mut tight).as_slice() {
-                let r1 = rotation(&h1, q1.sin_cos());
-                let g = r1.transpose() * rt;
-                for &q5 in or_seed(sp4(&h, &h5, &h6, h.dot(&(g * h6)), sl), seed[4], &mut tight).as_slice() {
-                    let gh = g.transpose() * h;
-                    let q6 = sp1(&h6, &gh, &rotate(&h5, (-q5).sin_cos(), &h)).unwrap_or(seed[5]);
-                    let r6 = rotation(&h6, q6.sin_cos());
+            let pw = rt * (pa.p56 - pr.tool_p) + p;
+            let (v6, d1) = (rt * h6, h.dot(&(pa.p56 - o1)));
+            let (o43, o32, p4) = (o4 - o3, o3 - o2, pa.p56 - o4);
+            let q1s = or_seed(sp4(&(pw - o1), &h1, &h, d1, sl), seed[0], &mut tight);
+            for q1 in q1s.as_slice().iter().filter_map(|r| fit(0, r)) {
+                let q1 = &q1;
+                // g = R_1^T R_t: what joints 2 to 6 turn.
+                let g = |v: &Vector3<T>| rotate(&h1, &q1.neg(), &(rt * v));
+                let gh = rt.tr_mul(&rotate(&h1, q1, &h)).into_owned();
+                let p1 = o1 + rotate(&h1, &q1.neg(), &(pw - o1));
+                let q5s = or_seed(pa.q5.solve(h.dot(&rotate(&h1, &q1.neg(), &v6)), sl), seed[4], &mut tight);
+                for q5 in q5s.as_slice() {
+                    let Some(q6) = fit(5, &sp1(&h6, &gh, &rotate(&h5, &q5.neg(), &h)).unwrap_or_else(|| fill(5)))
+                    else {
+                        continue;
+                    };
                     // As for the wrist: q5 again from subproblem 1, to rounding near q5 = 0.
-                    let q5 = sp1(&h5, &(r6 * gh), &h).unwrap_or(q5);
-                    let r5 = rotation(&h5, q5.sin_cos());
-                    let r234 = g * r6.transpose() * r5.transpose();
-                    let theta = sp1(&h, e, &(r234 * e)).unwrap_or_else(T::zero);
-                    let p1 = o1 + r1.transpose() * (pw - o1);
-                    let z = p1 - o2 - r234 * (p56 - o4);
-                    for &q3 in or_seed(sp3(&h3, &(o4 - o3), &(o2 - o3), z.norm(), sl), seed[2], &mut tight).as_slice() {
-                        let y = (o3 - o2) + rotate(&h3, q3.sin_cos(), &(o4 - o3));
-                        let q2 = sp1(&h, &y, &z).unwrap_or(seed[1]);
-                        let q4 = s4 * (theta - q2 - s3 * q3);
-                        out.push([q1, q2, q3, q4, q5, q6]);
+                    let q5 = if q5s.steep { sp1(&h5, &rotate(&h6, &q6, &gh), &h).unwrap_or(*q5) } else { *q5 };
+                    let Some(q5) = fit(4, &q5) else {
+                        continue;
+                    };
+                    // R_234 = g R_6^T R_5^T turns about h by theta = q2 + s3 q3 + s4 q4.
+                    let r234e = g(&rotate(&h6, &q6.neg(), &rotate(&h5, &q5.neg(), &pa.e)));
+                    let theta = sp1(&h, &pa.e, &r234e).unwrap_or_else(|| Root::of(T::zero()));
+                    let z = p1 - o2 - rotate(&h, &theta, &p4);
+                    let q3s = or_seed(pa.q3.solve(z.norm(), sl), seed[2], &mut tight);
+                    for q3 in q3s.as_slice().iter().filter_map(|r| fit(2, r)) {
+                        let y = o32 + rotate(&h3, &q3, &o43);
+                        let Some(q2) = win[1].nearest(sp1_angle(&h, &y, &z).unwrap_or(seed[1]), seed[1]) else {
+                            continue;
+                        };
+                        if let Some(q4) = win[3].nearest(pa.s4 * (theta.t - q2 - pa.s3 * q3.t), seed[3]) {
+                            out.push([q1.t, q2, q3.t, q4, q5.t, q6.t]);
+                        }
                     }
                 }
             }

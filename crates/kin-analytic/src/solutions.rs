@@ -33,6 +33,14 @@ impl<T: RealField + Copy, const N: usize> Solutions<T, N> {
         Solutions { len: 0, items: [SVector::zeros(); CAPACITY] }
     }
 
+    /// Adds `q` unless the list is full.
+    pub(crate) fn push(&mut self, q: SVector<T, N>) {
+        if self.len < CAPACITY {
+            self.items[self.len] = q;
+            self.len += 1;
+        }
+    }
+
     /// Adds `q` unless the list is full or holds `q` already (every entry within `same` of it).
     pub(crate) fn push_unique(&mut self, q: SVector<T, N>, same: T) {
         if self.len == CAPACITY || self.items[..self.len].iter().any(|s| (s - q).amax() <= same) {

@@ -1,33 +1,88 @@
 //! Paden–Kahan subproblems on unit axes through the origin (Paden 1985; Kahan's unpublished notes, as
 //! collected by Murray, Li and Sastry, *A Mathematical Introduction to Robotic Manipulation*, 1994, §3.2;
 //! the formulation of Elias and Wen, "IK-Geo", 2022). Every function here is total: a degenerate case
-//! answers `Degenerate`, an impossible one `None`; nothing divides by zero and nothing returns NaN for
+//! answers `Any`, an impossible one no roots; nothing divides by zero and nothing returns NaN for
 //! finite input. Non-finite input gives no roots (comparisons with NaN are false).
+//!
+//! Roots carry their cosine and sine beside the angle ([`Root`]): subproblem 1 reads them off the two
+//! vectors it compares, subproblem 4 off its sinusoid and the cosine it solves for, so rotating by a
+//! root needs no trigonometry. Subproblems with fixed vectors are prepared once ([`Sp4`], [`Sp3`]).
 
-use nalgebra::{Matrix3, RealField, Vector3};
+use nalgebra::{RealField, Vector3};
 
-/// Up to two angles.
+/// A joint value found by a subproblem: an angle `t` with its cosine `c` and sine `s`, or (prismatic)
+/// a travel `t` with `c = 1`, `s = 0`, so that a rotation by it is the identity.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Root<T> {
+    pub t: T,
+    pub c: T,
+    pub s: T,
+}
+
+impl<T: RealField + Copy> Root<T> {
+    /// The angle `t` (one `sin_cos`).
+    pub fn of(t: T) -> Self {
+        let (s, c) = t.sin_cos();
+        Root { t, c, s }
+    }
+
+    /// A prismatic joint's travel.
+    pub fn travel(t: T) -> Self {
+        Root { t, c: T::one(), s: T::zero() }
+    }
+
+    /// The angle of the direction `(x, y)` (one `atan2`; 0 for the zero vector).
+    #[inline(always)]
+    pub fn of_xy(x: T, y: T) -> Self {
+        let t = y.atan2(x);
+        let r2 = x * x + y * y;
+        if r2 > c(1e-30) && r2.is_finite() {
+            let inv = T::one() / r2.sqrt();
+            return Root { t, c: x * inv, s: y * inv };
+        }
+        // Tiny or huge: scaled by the larger entry first, so that the squares neither underflow nor
+        // overflow.
+        let m = x.abs().max(y.abs());
+        if m == T::zero() || !m.is_finite() {
+            return Root { t, c: T::one(), s: T::zero() };
+        }
+        let (xs, ys) = (x / m, y / m);
+        let inv = T::one() / (xs * xs + ys * ys).sqrt();
+        Root { t, c: xs * inv, s: ys * inv }
+    }
+
+    /// The opposite angle.
+    pub fn neg(self) -> Self {
+        Root { t: -self.t, c: self.c, s: -self.s }
+    }
+}
+
+/// Up to two roots.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Roots<T> {
     pub n: usize,
-    pub v: [T; 2],
+    pub v: [Root<T>; 2],
     /// Near a double root (a cosine within 1e-6 of ±1, a discriminant nearly 0), where the roots keep
     /// only about `sqrt(eps / distance)` of their digits.
     pub tight: bool,
+    /// A cosine within 1e-2 of ±1: an angle taken from it loses up to a tenth of its digits, so a
+    /// caller that can recompute it from a sine as well (subproblem 1) does.
+    pub steep: bool,
 }
 
 impl<T: RealField + Copy> Roots<T> {
     pub fn none() -> Self {
-        Roots { n: 0, v: [T::zero(); 2], tight: false }
+        let zero = Root::travel(T::zero());
+        Roots { n: 0, v: [zero, zero], tight: false, steep: false }
     }
-    pub fn one(a: T) -> Self {
-        Roots { n: 1, v: [a, a], tight: false }
+    pub fn one(a: Root<T>) -> Self {
+        Roots { n: 1, v: [a, a], tight: false, steep: false }
     }
     /// The same roots, marked near a double root.
     pub fn tight(self) -> Self {
-        Roots { tight: true, ..self }
+        Roots { tight: true, steep: true, ..self }
     }
-    pub fn as_slice(&self) -> &[T] {
+    pub fn as_slice(&self) -> &[Root<T>] {
         &self.v[..self.n]
     }
 }
@@ -39,10 +94,6 @@ pub(crate) enum Angles<T> {
     Isolated(Roots<T>),
     /// Every angle solves it (a singular configuration).
     Any,
-}
-
-fn cv<T: RealField + Copy>(x: f64) -> T {
-    nalgebra::convert(x)
 }
 
 fn c<T: RealField + Copy>(x: f64) -> T {
@@ -60,81 +111,141 @@ fn tiny<T: RealField + Copy>() -> T {
     T::default_epsilon().sqrt() * c(1e-2)
 }
 
-/// `R(k, theta) v` (Rodrigues), from `theta`'s sine and cosine.
+/// `R(k, theta) v` (Rodrigues), from `theta`'s cosine and sine.
 #[inline(always)]
-pub(crate) fn rotate<T: RealField + Copy>(k: &Vector3<T>, (s, co): (T, T), v: &Vector3<T>) -> Vector3<T> {
-    v * co + k.cross(v) * s + k * (k.dot(v) * (T::one() - co))
-}
-
-/// The rotation matrix `R(k, theta)` from `theta`'s sine and cosine.
-#[inline(always)]
-pub(crate) fn rotation<T: RealField + Copy>(k: &Vector3<T>, (s, co): (T, T)) -> Matrix3<T> {
-    let t = T::one() - co;
-    let (x, y, z) = (k.x, k.y, k.z);
-    Matrix3::new(
-        co + x * x * t,
-        x * y * t - z * s,
-        x * z * t + y * s,
-        y * x * t + z * s,
-        co + y * y * t,
-        y * z * t - x * s,
-        z * x * t - y * s,
-        z * y * t + x * s,
-        co + z * z * t,
-    )
+pub(crate) fn rotate<T: RealField + Copy>(k: &Vector3<T>, a: &Root<T>, v: &Vector3<T>) -> Vector3<T> {
+    v * a.c + k.cross(v) * a.s + k * (k.dot(v) * (T::one() - a.c))
 }
 
 /// Subproblem 1: the angle `theta` with `R(k, theta) u` pointing like `v` in the plane normal to `k`.
 /// `None` when `u` or `v` has (almost) no component normal to `k`: every angle is as good.
 #[inline(always)]
-pub(crate) fn sp1<T: RealField + Copy>(k: &Vector3<T>, u: &Vector3<T>, v: &Vector3<T>) -> Option<T> {
+pub(crate) fn sp1<T: RealField + Copy>(k: &Vector3<T>, u: &Vector3<T>, v: &Vector3<T>) -> Option<Root<T>> {
+    sp1_xy(k, u, v).map(|(x, y)| Root::of_xy(x, y))
+}
+
+/// [`sp1`]'s angle alone (no cosine and sine).
+#[inline(always)]
+pub(crate) fn sp1_angle<T: RealField + Copy>(k: &Vector3<T>, u: &Vector3<T>, v: &Vector3<T>) -> Option<T> {
+    sp1_xy(k, u, v).map(|(x, y)| y.atan2(x))
+}
+
+/// Subproblem 1's direction `(cos, sin) |u_p| |v_p|`.
+#[inline(always)]
+fn sp1_xy<T: RealField + Copy>(k: &Vector3<T>, u: &Vector3<T>, v: &Vector3<T>) -> Option<(T, T)> {
     let up = u - k * k.dot(u);
     let vp = v - k * k.dot(v);
-    let scale = u.norm().max(v.norm());
-    if up.norm() <= tiny::<T>() * scale || vp.norm() <= tiny::<T>() * scale {
+    let scale = u.norm_squared().max(v.norm_squared());
+    let floor = tiny::<T>() * tiny::<T>() * scale;
+    if up.norm_squared() <= floor || vp.norm_squared() <= floor {
         return None;
     }
-    Some(k.dot(&up.cross(&vp)).atan2(up.dot(&vp)))
+    Some((up.dot(&vp), k.dot(&up.cross(&vp))))
+}
+
+/// The sinusoid `a cos theta + b sin theta = r cos(theta - phi)` of subproblem 4, prepared.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Wave<T> {
+    r: T,
+    phi: Root<T>,
+}
+
+impl<T: RealField + Copy> Wave<T> {
+    pub fn new(a: T, b: T) -> Self {
+        Wave { r: (a * a + b * b).sqrt(), phi: Root::of_xy(a, b) }
+    }
+
+    /// Every `theta` with `r cos(theta - phi) = rhs`; `scale` is the size of the terms (for "zero").
+    #[inline(always)]
+    pub fn solve(&self, rhs: T, scale: T, slack: T) -> Angles<T> {
+        let (r, phi) = (self.r, self.phi);
+        if r <= tiny::<T>() * scale {
+            return if rhs.abs() <= tiny::<T>() * scale { Angles::Any } else { Angles::Isolated(Roots::none()) };
+        }
+        let x = rhs / r;
+        let one = T::one();
+        if !x.is_finite() || x.abs() > one + slack {
+            return Angles::Isolated(Roots::none());
+        }
+        let x = if slack > rounding_slack() {
+            // A snapped chain: its boundary is not quite the true chain's, whose two roots near it may
+            // both exist. Reflect a root past the boundary to the inside, so that both sides are seeded.
+            if x > one {
+                one + one - x
+            } else if x < -one {
+                -one - one - x
+            } else {
+                x
+            }
+        } else if x >= one {
+            return Angles::Isolated(Roots::one(phi).tight());
+        } else if x <= -one {
+            let back = Root { t: phi.t + T::pi(), c: -phi.c, s: -phi.s };
+            return Angles::Isolated(Roots::one(back).tight());
+        } else {
+            x
+        };
+        // theta = phi ± w with cos w = x: the cosines and sines by the angle-sum formulas.
+        let w = x.acos();
+        let sw = ((one - x) * (one + x)).sqrt();
+        let (pc, ps) = (phi.c * x, phi.s * x);
+        let (qc, qs) = (phi.s * sw, phi.c * sw);
+        let off = one - x.abs();
+        Angles::Isolated(Roots {
+            n: 2,
+            v: [Root { t: phi.t + w, c: pc - qc, s: ps + qs }, Root { t: phi.t - w, c: pc + qc, s: ps - qs }],
+            tight: off < near::<T>(),
+            steep: off < c(1e-2),
+        })
+    }
+}
+
+/// Subproblem 4 for fixed `h`, `k` and `u`: every `theta` with `h . R(k, theta) u = d`, for any `d`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Sp4<T> {
+    wave: Wave<T>,
+    /// `h . k (k . u)`: the part that does not turn.
+    offset: T,
+    /// `|h| |u|`.
+    scale: T,
+}
+
+impl<T: RealField + Copy> Sp4<T> {
+    pub fn new(h: &Vector3<T>, k: &Vector3<T>, u: &Vector3<T>) -> Self {
+        let ku = k.dot(u);
+        let up = u - k * ku;
+        Sp4 { wave: Wave::new(h.dot(&up), h.dot(&k.cross(u))), offset: h.dot(k) * ku, scale: h.norm() * u.norm() }
+    }
+
+    #[inline(always)]
+    pub fn solve(&self, d: T, slack: T) -> Angles<T> {
+        self.wave.solve(d - self.offset, self.scale + d.abs(), slack)
+    }
 }
 
 /// Subproblem 4: every `theta` with `h . R(k, theta) u = d`.
 #[inline(always)]
 pub(crate) fn sp4<T: RealField + Copy>(h: &Vector3<T>, k: &Vector3<T>, u: &Vector3<T>, d: T, slack: T) -> Angles<T> {
-    let ku = k.dot(u);
-    let up = u - k * ku;
-    let a = h.dot(&up);
-    let b = h.dot(&k.cross(u));
-    let rhs = d - h.dot(k) * ku;
-    let r = (a * a + b * b).sqrt();
-    let scale = h.norm() * u.norm() + d.abs();
-    if r <= tiny::<T>() * scale {
-        return if rhs.abs() <= tiny::<T>() * scale { Angles::Any } else { Angles::Isolated(Roots::none()) };
+    Sp4::new(h, k, u).solve(d, slack)
+}
+
+/// Subproblem 3 for fixed `k`, `u` and `w`: every `theta` with `|R(k, theta) u - w| = delta`, for any
+/// `delta` (subproblem 4 with `h = w`, `d = (|u|^2 + |w|^2 - delta^2) / 2`).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Sp3<T> {
+    four: Sp4<T>,
+    half: T,
+}
+
+impl<T: RealField + Copy> Sp3<T> {
+    pub fn new(k: &Vector3<T>, u: &Vector3<T>, w: &Vector3<T>) -> Self {
+        Sp3 { four: Sp4::new(w, k, u), half: (u.norm_squared() + w.norm_squared()) * c(0.5) }
     }
-    let phi = b.atan2(a);
-    let x = rhs / r;
-    let one = T::one();
-    if !x.is_finite() || x.abs() > one + slack {
-        return Angles::Isolated(Roots::none());
+
+    #[inline(always)]
+    pub fn solve(&self, delta: T, slack: T) -> Angles<T> {
+        self.four.solve(self.half - delta * delta * c(0.5), slack)
     }
-    let x = if slack > rounding_slack() {
-        // A snapped chain: its boundary is not quite the true chain's, whose two roots near it may
-        // both exist. Reflect a root past the boundary to the inside, so that both sides are seeded.
-        if x > one {
-            one + one - x
-        } else if x < -one {
-            -one - one - x
-        } else {
-            x
-        }
-    } else if x >= one {
-        return Angles::Isolated(Roots::one(phi).tight());
-    } else if x <= -one {
-        return Angles::Isolated(Roots::one(phi + T::pi()).tight());
-    } else {
-        x
-    };
-    let w = x.acos();
-    Angles::Isolated(Roots { n: 2, v: [phi + w, phi - w], tight: one - x.abs() < near::<T>() })
 }
 
 /// Subproblem 3: every `theta` with `|R(k, theta) u - w| = delta`.
@@ -146,19 +257,26 @@ pub(crate) fn sp3<T: RealField + Copy>(
     delta: T,
     slack: T,
 ) -> Angles<T> {
-    let d = (u.norm_squared() + w.norm_squared() - delta * delta) * c(0.5);
-    sp4(w, k, u, d, slack)
+    Sp3::new(k, u, w).solve(delta, slack)
 }
 
-/// The angles of `a`, or `fallback` for a continuum: the representative a singular case returns.
+/// The roots of `a`, or `fallback` for a continuum: the representative a singular case returns.
 /// Notes in `tight` whether they are near a double root.
+#[inline(always)]
 pub(crate) fn or_seed<T: RealField + Copy>(a: Angles<T>, fallback: T, tight: &mut bool) -> Roots<T> {
     let r = match a {
         Angles::Isolated(r) => r,
-        Angles::Any => Roots::one(fallback),
+        Angles::Any => continuum(fallback),
     };
     *tight |= r.tight;
     r
+}
+
+/// The representative of a continuum (rare: kept out of the hot path).
+#[cold]
+#[inline(never)]
+fn continuum<T: RealField + Copy>(fallback: T) -> Roots<T> {
+    Roots::one(Root::of(fallback))
 }
 
 /// `r`, noting in `tight` whether it is near a double root.
@@ -169,7 +287,7 @@ pub(crate) fn note<T: RealField + Copy>(r: Roots<T>, tight: &mut bool) -> Roots<
 
 /// "Near a double root": a cosine within this of ±1 (relative, for a discriminant).
 fn near<T: RealField + Copy>() -> T {
-    cv(1e-6)
+    c(1e-6)
 }
 
 /// Real roots of `t^2 + 2 b t + c = 0` (a prismatic joint's distance equation).
@@ -179,18 +297,19 @@ pub(crate) fn quadratic<T: RealField + Copy>(b: T, cc: T, slack: T) -> Roots<T> 
     if !disc.is_finite() || disc < -slack * scale {
         return Roots::none();
     }
-    // On a snapped chain, a root pair just past the boundary is seeded on both sides (see `sp4`).
+    // On a snapped chain, a root pair just past the boundary is seeded on both sides (see `Wave`).
     let disc = if disc < T::zero() && slack > rounding_slack() { -disc } else { disc };
     if disc <= T::zero() {
-        return Roots::one(-b).tight();
+        return Roots::one(Root::travel(-b)).tight();
     }
     let s = disc.sqrt();
     // The larger-magnitude root first, the other from the product of the roots (no cancellation).
     let big = if b >= T::zero() { -b - s } else { -b + s };
     if big == T::zero() {
-        return Roots::one(T::zero());
+        return Roots::one(Root::travel(T::zero()));
     }
-    Roots { n: 2, v: [big, cc / big], tight: disc < near::<T>() * scale }
+    let tight = disc < near::<T>() * scale;
+    Roots { n: 2, v: [Root::travel(big), Root::travel(cc / big)], tight, steep: tight }
 }
 
 #[cfg(test)]
@@ -209,6 +328,12 @@ mod tests {
         (-2.0..2.0f64, -2.0..2.0f64, -2.0..2.0f64).prop_map(|(x, y, z)| Vector3::new(x, y, z))
     }
 
+    /// A root's cosine and sine are those of its angle.
+    fn consistent(x: &Root<f64>) -> Result<(), TestCaseError> {
+        prop_assert!((x.c - x.t.cos()).abs() < 1e-12 && (x.s - x.t.sin()).abs() < 1e-12, "{x:?}");
+        Ok(())
+    }
+
     /// nalgebra's own axis-angle rotation: an independent implementation to check against.
     fn reference(k: &Vector3<f64>, theta: f64) -> Rotation3<f64> {
         Rotation3::from_axis_angle(&Unit::new_normalize(*k), theta)
@@ -218,8 +343,7 @@ mod tests {
         #[test]
         fn rodrigues_matches_nalgebra(k in unit(), theta in -4.0..4.0f64, v in vec3()) {
             let r = reference(&k, theta);
-            prop_assert!((rotate(&k, theta.sin_cos(), &v) - r * v).norm() < 1e-12);
-            prop_assert!((rotation(&k, theta.sin_cos()) - r.matrix()).abs().max() < 1e-12);
+            prop_assert!((rotate(&k, &Root::of(theta), &v) - r * v).norm() < 1e-12);
         }
 
         #[test]
@@ -227,7 +351,8 @@ mod tests {
             prop_assume!((u - k * k.dot(&u)).norm() > 1e-3);
             let v = reference(&k, theta) * u;
             let found = sp1(&k, &u, &v).unwrap();
-            prop_assert!((found - theta).abs() < 1e-9, "{found} vs {theta}");
+            prop_assert!((found.t - theta).abs() < 1e-9, "{} vs {theta}", found.t);
+            consistent(&found)?;
         }
 
         #[test]
@@ -235,10 +360,11 @@ mod tests {
             let d = h.dot(&(reference(&k, theta) * u));
             let Angles::Isolated(r) = sp4(&h, &k, &u, d, rounding_slack()) else { return Ok(()) };
             prop_assert!(r.n >= 1);
-            for &x in r.as_slice() {
-                prop_assert!((h.dot(&(reference(&k, x) * u)) - d).abs() < 1e-9);
+            for x in r.as_slice() {
+                prop_assert!((h.dot(&(reference(&k, x.t) * u)) - d).abs() < 1e-9);
+                consistent(x)?;
             }
-            let near = r.as_slice().iter().any(|&x| (reference(&k, x) * u - reference(&k, theta) * u).norm() < 1e-6);
+            let near = r.as_slice().iter().any(|x| (reference(&k, x.t) * u - reference(&k, theta) * u).norm() < 1e-6);
             prop_assert!(near);
         }
 
@@ -247,8 +373,9 @@ mod tests {
             let delta = (reference(&k, theta) * u - w).norm();
             if let Angles::Isolated(r) = sp3(&k, &u, &w, delta, rounding_slack()) {
                 prop_assert!(r.n >= 1);
-                for &x in r.as_slice() {
-                    prop_assert!(((reference(&k, x) * u - w).norm() - delta).abs() < 1e-9);
+                for x in r.as_slice() {
+                    prop_assert!(((reference(&k, x.t) * u - w).norm() - delta).abs() < 1e-9);
+                    consistent(x)?;
                 }
             }
         }
@@ -258,10 +385,22 @@ mod tests {
             // (t - r1)(t - r2) = t^2 - (r1 + r2) t + r1 r2.
             let roots = quadratic(-(r1 + r2) / 2.0, r1 * r2, rounding_slack());
             prop_assert!(roots.n >= 1);
-            for &t in roots.as_slice() {
-                prop_assert!((t - r1).abs() < 1e-6 || (t - r2).abs() < 1e-6);
+            for t in roots.as_slice() {
+                prop_assert!((t.t - r1).abs() < 1e-6 || (t.t - r2).abs() < 1e-6);
             }
         }
+    }
+
+    #[test]
+    fn directions_of_any_size_give_unit_cosines_and_sines() {
+        for scale in [1.0, 1e-200, 1e200, 1e-17] {
+            let r: Root<f64> = Root::of_xy(3.0 * scale, -4.0 * scale);
+            assert!(
+                (r.c - 0.6).abs() < 1e-15 && (r.s + 0.8).abs() < 1e-15 && (r.t - (-4.0f64).atan2(3.0)).abs() < 1e-15
+            );
+        }
+        let zero: Root<f64> = Root::of_xy(0.0, 0.0);
+        assert!(zero.t == 0.0 && zero.c == 1.0 && zero.s == 0.0);
     }
 
     #[test]
@@ -276,14 +415,14 @@ mod tests {
         // cos t = 1: one (double) root at 0.
         let Angles::Isolated(r) = sp4::<f64>(&x, &z, &x, 1.0, rounding_slack()) else { panic!() };
         assert_eq!(r.n, 1);
-        assert!(r.v[0].abs() < 1e-15);
+        assert!(r.v[0].t.abs() < 1e-15 && r.v[0].c == 1.0 && r.v[0].s.abs() < 1e-15);
         assert!(sp1(&z, &z, &x).is_none());
         assert!(matches!(sp4(&x, &z, &x, f64::NAN, rounding_slack()), Angles::Isolated(Roots { n: 0, .. })));
         // A snapped chain's slack: cos t = 1.01 is past the boundary but within 0.05; both sides are
         // seeded, mirrored to cos t = 0.99.
         let Angles::Isolated(r) = sp4::<f64>(&x, &z, &x, 1.01, 0.05) else { panic!() };
         assert_eq!(r.n, 2);
-        assert!((r.v[0] - 0.99f64.acos()).abs() < 1e-12 && (r.v[1] + 0.99f64.acos()).abs() < 1e-12);
+        assert!((r.v[0].t - 0.99f64.acos()).abs() < 1e-12 && (r.v[1].t + 0.99f64.acos()).abs() < 1e-12);
         assert!(matches!(sp4(&x, &z, &x, 1.1, 0.05), Angles::Isolated(Roots { n: 0, .. })));
     }
 }
