@@ -665,9 +665,9 @@ enum Goal<T: nalgebra::Scalar> {
     Position(Vector3<T>),
 }
 
-/// The `samples` values `lo + k step`, nearest to `s` first (no allocation, no sort: a walk outward
-/// from the sample nearest `s`, taking the nearer of the two next candidates).
-fn outward<T: RealField + Copy>(lo: T, step: T, samples: usize, s: T) -> impl Iterator<Item = T> {
+/// The indices `k` in `0..samples` of the values `lo + k step`, nearest to `s` first (no allocation,
+/// no sort: a walk outward from the sample nearest `s`, taking the nearer of the two next candidates).
+fn outward<T: RealField + Copy>(lo: T, step: T, samples: usize, s: T) -> impl Iterator<Item = usize> {
     let at = move |k: usize| lo + step * cv(k as f64);
     let centre = if step > T::zero() { ((s - lo) / step).round() } else { T::zero() };
     let c = num_index(centre, samples);
@@ -684,10 +684,10 @@ fn outward<T: RealField + Copy>(lo: T, step: T, samples: usize, s: T) -> impl It
         };
         if take_up {
             up += 1;
-            above.map(at)
+            above
         } else {
             down -= 1;
-            below.map(at)
+            below
         }
     })
 }
@@ -726,11 +726,12 @@ fn finite_iso<T: RealField + Copy>(iso: &Isometry3<T>) -> bool {
     iso.translation.vector.iter().chain(iso.rotation.coords.iter()).all(|x| x.is_finite())
 }
 
-/// Values of a locked joint's range the search tries: a coarse pass, then a fine one.
-const SEARCH_SAMPLES: [usize; 3] = [13, 129, 1025];
+/// Levels of the search over a locked joint's range: level `l` has `3 2^l + 1` evenly spaced values
+/// (4, 7, 13, ..., 769), the previous level's and the midpoints between them.
+const SEARCH_LEVELS: usize = 9;
 
 /// Bisections toward the seed's value after the first feasible sample.
-const REFINE_STEPS: usize = 2;
+const REFINE_STEPS: usize = 1;
 
 /// The closed form as an [`IkSolver`]: the solution nearest the seed within the limits.
 ///
@@ -738,12 +739,13 @@ const REFINE_STEPS: usize = 2;
 /// position targets (`Position`, `PositionZeroRotation`, and `WeightedPose` with zero orientation
 /// weights) use [`Analytic::solve_position_all`]. The weights do not matter otherwise: every solution
 /// meets the target exactly. When a redundant chain has no solution within the limits with the locked
-/// joint at the seed's value, the locked joint's range is searched: 13 evenly spaced values (the whole
-/// range for a bounded joint, half a turn either side of the seed for a continuous one), nearest the
-/// seed's value first, then 129, then 1025 if none of those admits solutions; from the first value
-/// that does, 2 bisections toward the seed's value keep the nearest value that still does, and its
-/// solution nearest the seed is the answer. (A sampled search: a feasible interval narrower than the
-/// finest spacing can be missed.) The observer is never
+/// joint at the seed's value, the locked joint's range is searched, coarse to fine: 4 evenly spaced
+/// values (the whole range for a bounded joint, half a turn either side of the seed for a continuous
+/// one), nearest the seed's value first, then the 3 midpoints between them (7 values), then the 6
+/// midpoints of those (13), and so on to 769 values (a spacing of 1/768 of the range); from the first
+/// value that admits solutions, 1 bisection toward the seed's value keeps the nearer value if it
+/// still does, and its solution nearest the seed is the answer. (A sampled search: a feasible
+/// interval narrower than the finest spacing can be missed.) The observer is never
 /// called (nothing iterates); [`IkSolver::settings`] are the defaults, which this solver does not
 /// use. The returned [`Solution`] has 0 iterations and 0 restarts.
 ///
@@ -826,10 +828,13 @@ impl<T: RealField + Copy, const N: usize> IkSolver<T, N> for Analytic<T, N> {
                 let found = self.all_with(&goal, &seed_c, Some((i, v)));
                 found.nearest(seed).copied()
             };
-            // Coarse, then fine: evenly spaced values, nearest the seed's first.
-            for samples in SEARCH_SAMPLES {
-                let step = (hi - lo) / cv((samples - 1) as f64);
-                for v in outward(lo, step, samples, s) {
+            // Coarse, then fine: evenly spaced values, nearest the seed's first, each level trying
+            // only the midpoints the previous one did not.
+            for level in 0..SEARCH_LEVELS {
+                let intervals = 3usize << level;
+                let step = (hi - lo) / cv(intervals as f64);
+                for k in outward(lo, step, intervals + 1, s).filter(|k| level == 0 || k % 2 == 1) {
+                    let v = lo + step * cv(k as f64);
                     let Some(mut q) = feasible(v) else { continue };
                     // Bisect toward the seed's value between this value and the infeasible one a
                     // step nearer the seed, keeping the nearest feasible value found.
@@ -864,7 +869,7 @@ mod tests {
     #[test]
     fn outward_visits_every_sample_once_nearest_first() {
         for (lo, step, n, s) in [(0.0, 0.5, 9, 1.3), (-1.0, 0.25, 5, -3.0), (-1.0, 0.25, 5, 7.0), (0.0, 1.0, 1, 0.0)] {
-            let v: Vec<f64> = outward(lo, step, n, s).collect();
+            let v: Vec<f64> = outward(lo, step, n, s).map(|k| lo + step * k as f64).collect();
             assert_eq!(v.len(), n);
             let mut sorted = v.clone();
             sorted.sort_by(|a, b| a.partial_cmp(b).unwrap());
