@@ -66,8 +66,10 @@ struct PositionPlan<T: nalgebra::Scalar> {
 /// Families (see docs/analytic.md): a spherical wrist, a spherical shoulder (the reversed chain's
 /// wrist), three parallel axes with the last two meeting (UR), and 3-joint position problems whose
 /// first two or last two axes meet or are parallel (the excavator). A 7-joint chain has one joint
-/// locked at the seed's value (the last one that leaves a family: the Panda's joint 7); position chains
-/// of more than three joints keep all but three joints at the seed's values (the excavator's bucket).
+/// locked at the seed's value: the last one that leaves a forward family (a spherical wrist or three
+/// parallel axes: a KUKA iiwa's joint 3), else the last one that leaves a family through the reversed
+/// chain (the Panda's joint 7); position chains of more than three joints keep all but three joints at
+/// the seed's values (the excavator's bucket).
 ///
 /// ```
 /// use kin_analytic::{Analytic, Family};
@@ -236,22 +238,26 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
     }
 
     fn find_pose(chain: &Chain<T, N>, tol: T) -> Option<PosePlan<T>> {
-        // Lexicographic order locks the latest joint first: the Panda's joint 7 before its joint 1.
-        for free in choices::<6>(N) {
-            let mut family = None;
-            let ok = PROBES.iter().all(|&v| match detect6(&model(chain, &free, &Self::probe(&free, cv(v))), tol) {
-                Some(p) => {
-                    let f = family_of(&p);
-                    let same_family = family.is_none_or(|g| g == f);
-                    family = Some(f);
-                    same_family
+        // A forward family first (a KUKA iiwa's joint 3 leaves a spherical wrist), then one through
+        // the reversed chain (the Panda's joint 7); within each, lexicographic order locks the latest
+        // joint first.
+        for forward in [true, false] {
+            for free in choices::<6>(N) {
+                let mut family = None;
+                let ok = PROBES.iter().all(|&v| match detect6(&model(chain, &free, &Self::probe(&free, cv(v))), tol) {
+                    Some(p) if !forward || p.reversed.is_none() => {
+                        let f = family_of(&p);
+                        let same_family = family.is_none_or(|g| g == f);
+                        family = Some(f);
+                        same_family
+                    }
+                    _ => false,
+                });
+                if let (true, Some(family)) = (ok, family) {
+                    let fixed =
+                        if tail_locked(&free) { detect6(&model(chain, &free, &SVector::zeros()), tol) } else { None };
+                    return Some(PosePlan { free, fixed, family });
                 }
-                None => false,
-            });
-            if let (true, Some(family)) = (ok, family) {
-                let fixed =
-                    if tail_locked(&free) { detect6(&model(chain, &free, &SVector::zeros()), tol) } else { None };
-                return Some(PosePlan { free, fixed, family });
             }
         }
         None
@@ -302,7 +308,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
     }
 
     /// The joints a pose solve keeps at the seed's values (empty for a 6-joint chain; `[6]` for the
-    /// Panda: its joint 7, zero-based).
+    /// Panda: its joint 7, zero-based; `[2]` for a KUKA iiwa).
     ///
     /// ```
     /// let solver = kin_analytic::Analytic::new(&kin_robots::panda::<f64>())?;

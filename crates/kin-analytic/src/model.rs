@@ -168,10 +168,12 @@ pub(crate) fn detect_position<T: RealField + Copy>(ax: &[Axis<T>; 3], tol: T) ->
     let r = |i: usize| !ax[i].prismatic;
     // A pair must be clearly non-parallel for the subproblems it feeds to be well conditioned.
     let apart = tol * cv(10.0);
-    for (i, case) in [(0, PositionCase::FirstMeetsSecond), (1, PositionCase::SecondMeetsThird)] {
+    // The distance to the meeting point S must change with the third joint: a revolute one's axis
+    // must not pass through S (three axes meeting in one point leave it constant).
+    for (i, case, other) in [(0, PositionCase::FirstMeetsSecond, 2), (1, PositionCase::SecondMeetsThird, 0)] {
         if r(i) && r(i + 1) && sin_between(&ax[i].h, &ax[i + 1].h) > apart {
             let (dist, mid) = closest(&ax[i], &ax[i + 1]);
-            if dist <= tol {
+            if dist <= tol && (ax[other].prismatic || distance_to(&ax[other], &mid) > apart) {
                 let mut s = *ax;
                 s[i].o = mid;
                 s[i + 1].o = mid;

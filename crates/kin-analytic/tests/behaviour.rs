@@ -219,3 +219,53 @@ fn generic_callers_need_no_bounds() {
     .unwrap();
     assert_eq!(count_solutions(&wiggly, &SVector::zeros()), None);
 }
+
+/// The KUKA LBR iiwa 14 R820 in modified DH from its published dimensions (d1 = 0.36, d3 = 0.42,
+/// d5 = 0.4, flange 0.126; axes 1-3 and 5-7 meet), with its joint limits.
+fn iiwa() -> Chain<f64, 7> {
+    use core::f64::consts::FRAC_PI_2;
+    let rows = [
+        (0.0, 0.36, 170.0),
+        (-FRAC_PI_2, 0.0, 120.0),
+        (FRAC_PI_2, 0.42, 170.0),
+        (FRAC_PI_2, 0.0, 120.0),
+        (-FRAC_PI_2, 0.4, 170.0),
+        (-FRAC_PI_2, 0.0, 120.0),
+        (FRAC_PI_2, 0.0, 175.0),
+    ];
+    let joints = rows.map(|(alpha, d, limit): (f64, f64, f64)| {
+        Joint::revolute(0.0, alpha, d, 0.0).with_limits(-limit.to_radians(), limit.to_radians())
+    });
+    Chain::new(joints).unwrap().with_tool(Isometry3::translation(0.0, 0.0, 0.126))
+}
+
+/// A forward family is preferred to one through the reversed chain: the iiwa locks its joint 3
+/// (a spherical wrist remains; locking joint 4 would leave axes 1, 2, 3 meeting in one point, whose
+/// distance to the wrist no free joint changes), the Panda, which has none, its joint 7.
+#[test]
+fn the_iiwa_locks_joint_3_and_the_panda_joint_7() {
+    let solver = Analytic::new(&iiwa()).unwrap();
+    assert_eq!(solver.locked_joints(), vec![2]);
+    assert_eq!(solver.family(), Some(kin_analytic::Family::SphericalWrist));
+    assert_eq!(Analytic::new(&kin_robots::panda::<f64>()).unwrap().locked_joints(), vec![6]);
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(64))]
+    /// The iiwa with joint 3 locked: `solve_all` finds the configuration and only solutions; the
+    /// IkSolver meets every target from an unrelated seed (searching joint 3).
+    #[test]
+    fn iiwa_solves_with_joint_3_locked(
+        q in kin_core::strategies::configuration(&iiwa()),
+        seed in kin_core::strategies::configuration(&iiwa()),
+    ) {
+        let chain = iiwa();
+        let solver = Analytic::new(&chain).unwrap();
+        let pose = chain.fk(&q);
+        let all = solver.solve_all(&pose, &q);
+        prop_assert!(all.iter().all(|s| meets(&chain, s, &pose, 1e-10) && chain.within_limits(s) && s[2] == q[2]));
+        prop_assert!(all.iter().any(|s| (s - q).amax() < 1e-9), "q not among {} solutions", all.len());
+        let sol = solver.solve(&chain, &Target::Pose(pose), &seed).unwrap();
+        prop_assert!(meets(&chain, &sol.q, &pose, 1e-10) && chain.within_limits(&sol.q));
+    }
+}
