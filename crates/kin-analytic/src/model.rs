@@ -154,6 +154,38 @@ pub(crate) struct Position3<T: nalgebra::Scalar> {
     /// How far past a boundary (relative, in cosines) a root still counts, clamped onto it: rounding
     /// on an exact chain, more on a snapped one, whose boundary is not quite the true chain's.
     pub slack: T,
+    /// The subproblem that depends on the point `x` alone, prepared for one `x` (a wrist centre).
+    pub at: Option<(Vector3<T>, Sp3<T>)>,
+}
+
+impl<T: RealField + Copy> Position3<T> {
+    /// The same problem with [`Position3::at`] prepared for `x`.
+    pub fn at(self, x: &Vector3<T>) -> Self {
+        Position3 { at: self.x_subproblem(x).map(|s| (*x, s)), ..self }
+    }
+
+    /// The subproblem that depends on `x` alone (joint 3's, or joint 3's after joint 1's).
+    fn x_subproblem(&self, x: &Vector3<T>) -> Option<Sp3<T>> {
+        let [a1, a2, a3] = &self.ax;
+        match self.case {
+            PositionCase::FirstMeetsSecond if !a3.prismatic => Some(Sp3::new(&a3.h, &(x - a3.o), &(a1.o - a3.o))),
+            PositionCase::SecondMeetsThird => Some(Sp3::of_four(Sp4::new(&a2.h, &a3.h, &(x - a2.o)))),
+            PositionCase::SecondParallelThird => Some(Sp3::new(&a3.h, &(x - a3.o), &(a2.o - a3.o))),
+            PositionCase::FirstParallelSecond if !a3.prismatic => {
+                Some(Sp3::of_four(Sp4::new(&a1.h, &a3.h, &(x - a3.o))))
+            }
+            _ => None,
+        }
+    }
+
+    /// [`Position3::x_subproblem`], prepared if `x` is the prepared point.
+    #[inline(always)]
+    fn sub(&self, x: &Vector3<T>) -> Option<Sp3<T>> {
+        match self.at {
+            Some((px, sub)) if px == *x => Some(sub),
+            _ => self.x_subproblem(x),
+        }
+    }
 }
 
 /// Detects the position case of three axes within `tol` (metres and radians), the one that needs the
@@ -177,7 +209,7 @@ pub(crate) fn detect_position<T: RealField + Copy>(ax: &[Axis<T>; 3], tol: T) ->
                 let mut s = *ax;
                 s[i].o = mid;
                 s[i + 1].o = mid;
-                offer(Position3 { case, ax: s, slack: rounding_slack() }, dist);
+                offer(Position3 { case, ax: s, slack: rounding_slack(), at: None }, dist);
             }
         }
     }
@@ -185,7 +217,7 @@ pub(crate) fn detect_position<T: RealField + Copy>(ax: &[Axis<T>; 3], tol: T) ->
         let mut s = *ax;
         s[2].h = ax[1].h * sign(ax[1].h.dot(&ax[2].h));
         offer(
-            Position3 { case: PositionCase::SecondParallelThird, ax: s, slack: rounding_slack() },
+            Position3 { case: PositionCase::SecondParallelThird, ax: s, slack: rounding_slack(), at: None },
             sin_between(&ax[1].h, &ax[2].h),
         );
     }
@@ -197,7 +229,7 @@ pub(crate) fn detect_position<T: RealField + Copy>(ax: &[Axis<T>; 3], tol: T) ->
             let mut s = *ax;
             s[1].h = ax[0].h * sign(ax[0].h.dot(&ax[1].h));
             offer(
-                Position3 { case: PositionCase::FirstParallelSecond, ax: s, slack: rounding_slack() },
+                Position3 { case: PositionCase::FirstParallelSecond, ax: s, slack: rounding_slack(), at: None },
                 sin_between(&ax[0].h, &ax[1].h),
             );
         }
@@ -240,6 +272,7 @@ pub(crate) fn solve_position<T: RealField + Copy>(
     let [a1, a2, a3] = &pr.ax;
     let sl = pr.slack;
     let mut tight = false;
+    let sub = pr.sub(x);
     let fit = |k: usize, r: &Root<T>| win[k].nearest(r.t, seed[k]).map(|t| Root { t, ..*r });
     let fill = |k: usize| Root::of(seed[k]);
     match pr.case {
@@ -247,11 +280,12 @@ pub(crate) fn solve_position<T: RealField + Copy>(
             let s = a1.o;
             let ps = p - s;
             let rho = ps.norm();
-            let q3s = if a3.prismatic {
-                let xs = x - s;
-                note(quadratic(a3.h.dot(&xs), xs.norm_squared() - rho * rho, sl), &mut tight)
-            } else {
-                or_seed(sp3(&a3.h, &(x - a3.o), &(s - a3.o), rho, sl), seed[2], &mut tight)
+            let q3s = match sub {
+                Some(sub) => or_seed(sub.solve(rho, sl), seed[2], &mut tight),
+                None => {
+                    let xs = x - s;
+                    note(quadratic(a3.h.dot(&xs), xs.norm_squared() - rho * rho, sl), &mut tight)
+                }
             };
             for q3 in q3s.as_slice().iter().filter_map(|r| fit(2, r)) {
                 let y = apply(a3, &q3, x) - s;
@@ -275,7 +309,7 @@ pub(crate) fn solve_position<T: RealField + Copy>(
                 or_seed(sp3(&a1.h, &(s - a1.o), &(p - a1.o), rho, sl), seed[0], &mut tight)
             };
             let xs = x - s;
-            let q3 = Sp4::new(&a2.h, &a3.h, &xs);
+            let q3 = sub.map_or_else(|| Sp4::new(&a2.h, &a3.h, &xs), |sub| *sub.four());
             for q1 in q1s.as_slice().iter().filter_map(|r| fit(0, r)) {
                 let p1 = unapply(a1, &q1, p) - s;
                 let q3s = or_seed(q3.solve(a2.h.dot(&p1), sl), seed[2], &mut tight);
@@ -291,7 +325,7 @@ pub(crate) fn solve_position<T: RealField + Copy>(
         PositionCase::SecondParallelThird => {
             let h = a2.h;
             let q1s = or_seed(sp4(&(p - a1.o), &a1.h, &h, h.dot(&(x - a1.o)), sl), seed[0], &mut tight);
-            let q3 = Sp3::new(&a3.h, &(x - a3.o), &(a2.o - a3.o));
+            let q3 = sub.unwrap_or_else(|| Sp3::new(&a3.h, &(x - a3.o), &(a2.o - a3.o)));
             for q1 in q1s.as_slice().iter().filter_map(|r| fit(0, r)) {
                 let p1 = unapply(a1, &q1, p);
                 let rho = (p1 - a2.o).norm();
@@ -307,11 +341,10 @@ pub(crate) fn solve_position<T: RealField + Copy>(
         }
         PositionCase::FirstParallelSecond => {
             let h = a1.h;
-            let q3s = if a3.prismatic {
+            let q3s = match sub {
+                Some(sub) => or_seed(sub.four().solve(h.dot(&(p - a3.o)), sl), seed[2], &mut tight),
                 // h . (x + t h3) = h . p.
-                Roots::one(Root::travel(h.dot(&(p - x)) / h.dot(&a3.h)))
-            } else {
-                or_seed(sp4(&h, &a3.h, &(x - a3.o), h.dot(&(p - a3.o)), sl), seed[2], &mut tight)
+                None => Roots::one(Root::travel(h.dot(&(p - x)) / h.dot(&a3.h))),
             };
             let rho = (p - a1.o).norm();
             for q3 in q3s.as_slice().iter().filter_map(|r| fit(2, r)) {
@@ -408,7 +441,7 @@ fn detect_forward<T: RealField + Copy>(m: &Model<T, 6>, tol: T) -> Option<(Pose6
     {
         let h = [ax[3].h, ax[4].h, ax[5].h];
         let q5 = Sp4::new(&h[0], &h[1], &h[2]);
-        let fam = Pose6::Wrist(Wrist { position, w, h, e6: normal_to(&h[2]), q5 });
+        let fam = Pose6::Wrist(Wrist { position: position.at(&w), w, h, e6: normal_to(&h[2]), q5 });
         best = Some((fam, dev.max(pdev)));
     }
     if revolute(0..6) {

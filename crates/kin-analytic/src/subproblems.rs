@@ -10,6 +10,8 @@
 
 use nalgebra::{RealField, Vector3};
 
+use crate::arctan::atan2;
+
 /// A joint value found by a subproblem: an angle `t` with its cosine `c` and sine `s`, or (prismatic)
 /// a travel `t` with `c = 1`, `s = 0`, so that a rotation by it is the identity.
 #[derive(Debug, Clone, Copy)]
@@ -34,21 +36,28 @@ impl<T: RealField + Copy> Root<T> {
     /// The angle of the direction `(x, y)` (one `atan2`; 0 for the zero vector).
     #[inline(always)]
     pub fn of_xy(x: T, y: T) -> Self {
-        let t = y.atan2(x);
+        Self::with_length(x, y).0
+    }
+
+    /// [`Root::of_xy`] and the length `|(x, y)|`.
+    #[inline(always)]
+    pub fn with_length(x: T, y: T) -> (Self, T) {
+        let t = atan2(y, x);
         let r2 = x * x + y * y;
         if r2 > c(1e-30) && r2.is_finite() {
-            let inv = T::one() / r2.sqrt();
-            return Root { t, c: x * inv, s: y * inv };
+            let r = r2.sqrt();
+            let inv = T::one() / r;
+            return (Root { t, c: x * inv, s: y * inv }, r);
         }
         // Tiny or huge: scaled by the larger entry first, so that the squares neither underflow nor
         // overflow.
         let m = x.abs().max(y.abs());
         if m == T::zero() || !m.is_finite() {
-            return Root { t, c: T::one(), s: T::zero() };
+            return (Root { t, c: T::one(), s: T::zero() }, m);
         }
         let (xs, ys) = (x / m, y / m);
-        let inv = T::one() / (xs * xs + ys * ys).sqrt();
-        Root { t, c: xs * inv, s: ys * inv }
+        let n = (xs * xs + ys * ys).sqrt();
+        (Root { t, c: xs / n, s: ys / n }, m * n)
     }
 
     /// The opposite angle.
@@ -127,7 +136,7 @@ pub(crate) fn sp1<T: RealField + Copy>(k: &Vector3<T>, u: &Vector3<T>, v: &Vecto
 /// [`sp1`]'s angle alone (no cosine and sine).
 #[inline(always)]
 pub(crate) fn sp1_angle<T: RealField + Copy>(k: &Vector3<T>, u: &Vector3<T>, v: &Vector3<T>) -> Option<T> {
-    sp1_xy(k, u, v).map(|(x, y)| y.atan2(x))
+    sp1_xy(k, u, v).map(|(x, y)| atan2(y, x))
 }
 
 /// Subproblem 1's direction `(cos, sin) |u_p| |v_p|`.
@@ -152,7 +161,8 @@ pub(crate) struct Wave<T> {
 
 impl<T: RealField + Copy> Wave<T> {
     pub fn new(a: T, b: T) -> Self {
-        Wave { r: (a * a + b * b).sqrt(), phi: Root::of_xy(a, b) }
+        let (phi, r) = Root::with_length(a, b);
+        Wave { r, phi }
     }
 
     /// Every `theta` with `r cos(theta - phi) = rhs`; `scale` is the size of the terms (for "zero").
@@ -186,8 +196,8 @@ impl<T: RealField + Copy> Wave<T> {
             x
         };
         // theta = phi ± w with cos w = x: the cosines and sines by the angle-sum formulas.
-        let w = x.acos();
         let sw = ((one - x) * (one + x)).sqrt();
+        let w = atan2(sw, x);
         let (pc, ps) = (phi.c * x, phi.s * x);
         let (qc, qs) = (phi.s * sw, phi.c * sw);
         let off = one - x.abs();
@@ -214,7 +224,8 @@ impl<T: RealField + Copy> Sp4<T> {
     pub fn new(h: &Vector3<T>, k: &Vector3<T>, u: &Vector3<T>) -> Self {
         let ku = k.dot(u);
         let up = u - k * ku;
-        Sp4 { wave: Wave::new(h.dot(&up), h.dot(&k.cross(u))), offset: h.dot(k) * ku, scale: h.norm() * u.norm() }
+        let scale = (h.norm_squared() * u.norm_squared()).sqrt();
+        Sp4 { wave: Wave::new(h.dot(&up), h.dot(&k.cross(u))), offset: h.dot(k) * ku, scale }
     }
 
     #[inline(always)]
@@ -238,6 +249,16 @@ pub(crate) struct Sp3<T> {
 }
 
 impl<T: RealField + Copy> Sp3<T> {
+    /// A subproblem 4 kept where a subproblem 3 goes (solved by [`Sp3::four`]).
+    pub fn of_four(four: Sp4<T>) -> Self {
+        Sp3 { four, half: T::zero() }
+    }
+
+    /// The subproblem 4 it reduces to.
+    pub fn four(&self) -> &Sp4<T> {
+        &self.four
+    }
+
     pub fn new(k: &Vector3<T>, u: &Vector3<T>, w: &Vector3<T>) -> Self {
         Sp3 { four: Sp4::new(w, k, u), half: (u.norm_squared() + w.norm_squared()) * c(0.5) }
     }
