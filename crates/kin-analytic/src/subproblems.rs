@@ -156,13 +156,15 @@ fn sp1_xy<T: RealField + Copy>(k: &Vector3<T>, u: &Vector3<T>, v: &Vector3<T>) -
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Wave<T> {
     r: T,
+    /// `1 / r` (a multiplication, not a division, per solve; `r` is checked first).
+    inv_r: T,
     phi: Root<T>,
 }
 
 impl<T: RealField + Copy> Wave<T> {
     pub fn new(a: T, b: T) -> Self {
         let (phi, r) = Root::with_length(a, b);
-        Wave { r, phi }
+        Wave { r, inv_r: T::one() / r, phi }
     }
 
     /// Every `theta` with `r cos(theta - phi) = rhs`; `scale` is the size of the terms (for "zero").
@@ -172,7 +174,7 @@ impl<T: RealField + Copy> Wave<T> {
         if r <= tiny::<T>() * scale {
             return if rhs.abs() <= tiny::<T>() * scale { Angles::Any } else { Angles::Isolated(Roots::none()) };
         }
-        let x = rhs / r;
+        let x = rhs * self.inv_r;
         let one = T::one();
         if !x.is_finite() || x.abs() > one + slack {
             return Angles::Isolated(Roots::none());
