@@ -22,7 +22,8 @@ fn centred<T: RealField + Copy>(d: T) -> T {
         return d;
     }
     if d.abs() > turn * nalgebra::convert(8.0) {
-        // Far out (a seed many turns away): one division. Close in, a few subtractions are exact.
+        // Far out (a seed many turns away): a division and a rounding. Close in (every closed form's
+        // angle, a seed within the limits), at most a few subtractions.
         return d - (d / turn).round() * turn;
     }
     let mut d = d;
@@ -66,7 +67,8 @@ impl<T: RealField + Copy> Window<T> {
     }
 
     /// The equivalent of `x` nearest `seed` within the limits (for a prismatic joint, `x` if it lies
-    /// within them), or `None`.
+    /// within them), or `None`. `seed` lies within the limits (a clamped seed): then the equivalent
+    /// nearest it, or the next one either side, is the nearest one inside if any is.
     #[inline(always)]
     pub fn nearest(&self, x: T, seed: T) -> Option<T> {
         if !x.is_finite() {
