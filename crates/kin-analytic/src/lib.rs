@@ -2,19 +2,23 @@
 #![forbid(unsafe_code)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
+mod arctan;
 mod error;
 mod model;
 mod solutions;
 mod subproblems;
+mod turns;
 
-use kin_core::{Chain, JointKind, Limits};
+use kin_core::{Chain, Limits};
 use kin_ik::{IkError, IkSolver, Observer, Settings, Solution, Target};
 use nalgebra::{Isometry3, Matrix3, Point3, RealField, SMatrix, SVector, Vector3};
 
 pub use error::NotSolvable;
 pub use solutions::{CAPACITY, Solutions};
 
-use model::{Buf, Position3, Prepared6, detect_position, detect6, model, solve_position, solve6};
+use model::{Buf, Model, Position3, Prepared6, detect_position, detect6, model, solve_position, solve6};
+use subproblems::{Root, rotate};
+use turns::Window;
 
 /// The default tolerance of [`Analytic::new`]: axes this close (metres, and radians of angle) to
 /// meeting or to parallel count as a family member, solved in closed form on the snapped chain and
@@ -63,8 +67,10 @@ struct PositionPlan<T: nalgebra::Scalar> {
 /// Families (see docs/analytic.md): a spherical wrist, a spherical shoulder (the reversed chain's
 /// wrist), three parallel axes with the last two meeting (UR), and 3-joint position problems whose
 /// first two or last two axes meet or are parallel (the excavator). A 7-joint chain has one joint
-/// locked at the seed's value (the last one that leaves a family: the Panda's joint 7); position chains
-/// of more than three joints keep all but three joints at the seed's values (the excavator's bucket).
+/// locked at the seed's value: the last one that leaves a forward family (a spherical wrist or three
+/// parallel axes: a KUKA iiwa's joint 3), else the last one that leaves a family through the reversed
+/// chain (the Panda's joint 7); position chains of more than three joints keep all but three joints at
+/// the seed's values (the excavator's bucket).
 ///
 /// ```
 /// use kin_analytic::{Analytic, Family};
@@ -91,6 +97,11 @@ pub struct Analytic<T: nalgebra::Scalar, const N: usize> {
     position: Option<PositionPlan<T>>,
     tolerance: T,
     settings: Settings,
+    /// Each joint's limits.
+    windows: [Window<T>; N],
+    /// Every joint's axis and the tool pose at `q = 0`: joints locked after the free ones move only
+    /// the tool, by these axes.
+    rest: Model<T, N>,
 }
 
 fn cv<T: RealField + Copy>(x: f64) -> T {
@@ -211,7 +222,15 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                 reason: "no three joints whose first two or last two axes meet or are parallel (a 3-joint position family)",
             });
         }
-        Ok(Analytic { chain: chain.clone(), pose, position, tolerance: tol, settings: Settings::default() })
+        Ok(Analytic {
+            chain: chain.clone(),
+            pose,
+            position,
+            tolerance: tol,
+            settings: Settings::default(),
+            windows: chain.joints().map(|j| Window::of(&j)),
+            rest: model(chain, &core::array::from_fn(|i| i), &SVector::zeros()),
+        })
     }
 
     /// The configuration with the free joints at 0 and the others at `v`.
@@ -220,22 +239,26 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
     }
 
     fn find_pose(chain: &Chain<T, N>, tol: T) -> Option<PosePlan<T>> {
-        // Lexicographic order locks the latest joint first: the Panda's joint 7 before its joint 1.
-        for free in choices::<6>(N) {
-            let mut family = None;
-            let ok = PROBES.iter().all(|&v| match detect6(&model(chain, &free, &Self::probe(&free, cv(v))), tol) {
-                Some(p) => {
-                    let f = family_of(&p);
-                    let same_family = family.is_none_or(|g| g == f);
-                    family = Some(f);
-                    same_family
+        // A forward family first (a KUKA iiwa's joint 3 leaves a spherical wrist), then one through
+        // the reversed chain (the Panda's joint 7); within each, lexicographic order locks the latest
+        // joint first.
+        for forward in [true, false] {
+            for free in choices::<6>(N) {
+                let mut family = None;
+                let ok = PROBES.iter().all(|&v| match detect6(&model(chain, &free, &Self::probe(&free, cv(v))), tol) {
+                    Some(p) if !forward || p.reversed.is_none() => {
+                        let f = family_of(&p);
+                        let same_family = family.is_none_or(|g| g == f);
+                        family = Some(f);
+                        same_family
+                    }
+                    _ => false,
+                });
+                if let (true, Some(family)) = (ok, family) {
+                    let fixed =
+                        if tail_locked(&free) { detect6(&model(chain, &free, &SVector::zeros()), tol) } else { None };
+                    return Some(PosePlan { free, fixed, family });
                 }
-                None => false,
-            });
-            if let (true, Some(family)) = (ok, family) {
-                let fixed =
-                    if tail_locked(&free) { detect6(&model(chain, &free, &SVector::zeros()), tol) } else { None };
-                return Some(PosePlan { free, fixed, family });
             }
         }
         None
@@ -286,7 +309,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
     }
 
     /// The joints a pose solve keeps at the seed's values (empty for a 6-joint chain; `[6]` for the
-    /// Panda: its joint 7, zero-based).
+    /// Panda: its joint 7, zero-based; `[2]` for a KUKA iiwa).
     ///
     /// ```
     /// let solver = kin_analytic::Analytic::new(&kin_robots::panda::<f64>())?;
@@ -355,8 +378,8 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
         let prepared = match plan.fixed {
             // Only the tool moves with joints locked after the free ones.
             Some(f) if N > 6 => {
-                let tool = self.chain.fk_matrix(&Self::masked(seed, &plan.free));
-                f.with_tool(*tool.rotation.matrix(), tool.translation.vector)
+                let (tr, tp) = self.tool_at(&plan.free, seed, true);
+                f.with_tool(tr, tp)
             }
             Some(f) => f,
             None => match detect6(&model(&self.chain, &plan.free, &Self::masked(seed, &plan.free)), self.tolerance) {
@@ -366,8 +389,18 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
         };
         let mseed = plan.free.map(|i| seed[i]);
         let mut buf = Buf::new([T::zero(); 6]);
-        let tight = solve6(&prepared, r, p, &mseed, &mut buf);
         let polish = prepared.deviation > exact();
+        // Each value is moved to its equivalent nearest the seed as soon as it is found, and a branch
+        // dropped as soon as one has none within the limits (widened by what a check's polish may
+        // move it: the strict limits come at the end); a polished branch only at the end.
+        let win: [Window<T>; 6] = if polish {
+            [Window::any(); 6]
+        } else if prepared.reversed.is_some() {
+            core::array::from_fn(|k| self.windows[plan.free[5 - k]].negated().widened(nudge()))
+        } else {
+            core::array::from_fn(|k| self.windows[plan.free[k]].widened(nudge()))
+        };
+        let tight = solve6(&prepared, r, p, &mseed, &win, &mut buf);
         for m in buf.as_slice() {
             let mut q = *seed;
             for (k, &i) in plan.free.iter().enumerate() {
@@ -386,9 +419,58 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                     q = polished;
                 }
             }
-            if self.wrap(&mut q, seed) {
-                out.push_unique(q, same());
+            self.keep(q, seed, &plan.free, polish, tight || polish, out);
+        }
+    }
+
+    /// The tool pose at `seed` with the free joints at 0, when every locked joint comes after them:
+    /// the locked joints' motions about their axes at `q = 0` (product of exponentials). The rotation
+    /// only if `rotation` (else that of `q = 0`).
+    fn tool_at(&self, free: &[usize], seed: &SVector<T, N>, rotation: bool) -> (Matrix3<T>, Vector3<T>) {
+        let (mut r, mut p) = (self.rest.tool_r, self.rest.tool_p);
+        for i in (0..N).rev().filter(|i| !free.contains(i)) {
+            let a = &self.rest.axes[i];
+            if a.prismatic {
+                p += a.h * seed[i];
+            } else {
+                let t = Root::of(seed[i]);
+                if rotation {
+                    r = Matrix3::from_columns(&[0, 1, 2].map(|c| rotate(&a.h, &t, &r.column(c).into_owned())));
+                }
+                p = a.o + rotate(&a.h, &t, &(p - a.o));
             }
+        }
+        (r, p)
+    }
+
+    /// Adds `q` unless one of its `free` joints lies outside the limits (the others are the seed's,
+    /// within them). Such a joint is first moved by whole turns to its equivalent nearest `seed` (see
+    /// [`Window::nearest`]): every one when `unwrapped`, else only one outside the limits (the closed
+    /// forms wrap each value as they find it, within limits widened by a margin). `check`: unless
+    /// `out` holds it already (only a near-double root or a polish can give one solution twice:
+    /// distinct roots are otherwise at least 1e-3 apart).
+    fn keep(
+        &self,
+        mut q: SVector<T, N>,
+        seed: &SVector<T, N>,
+        free: &[usize],
+        unwrapped: bool,
+        check: bool,
+        out: &mut Solutions<T, N>,
+    ) {
+        for &i in free {
+            let w = &self.windows[i];
+            if unwrapped || !w.holds(q[i]) {
+                match w.nearest(q[i], seed[i]) {
+                    Some(v) => q[i] = v,
+                    None => return,
+                }
+            }
+        }
+        if check {
+            out.push_unique(q, same());
+        } else {
+            out.push(q);
         }
     }
 
@@ -436,9 +518,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
 
     fn position_at(&self, plan: &PositionPlan<T>, p: &Vector3<T>, seed: &SVector<T, N>, out: &mut Solutions<T, N>) {
         let (prepared, x, dev) = match plan.fixed {
-            Some((pr, _, dev)) if N > 3 => {
-                (pr, self.chain.fk_matrix(&Self::masked(seed, &plan.free)).translation.vector, dev)
-            }
+            Some((pr, _, dev)) if N > 3 => (pr, self.tool_at(&plan.free, seed, false).1, dev),
             Some(f) => f,
             None => {
                 let m = model(&self.chain, &plan.free, &Self::masked(seed, &plan.free));
@@ -448,13 +528,18 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                 }
             }
         };
-        let mut buf = Buf::new([T::zero(); 3]);
-        let tight = solve_position(&prepared, &x, p, plan.free.map(|i| seed[i]), &mut buf);
+        let mut buf = Buf::new([Root::travel(T::zero()); 3]);
         let polish = dev > exact();
+        let win: [Window<T>; 3] = if polish {
+            [Window::any(); 3]
+        } else {
+            core::array::from_fn(|k| self.windows[plan.free[k]].widened(nudge()))
+        };
+        let tight = solve_position(&prepared, &x, p, plan.free.map(|i| seed[i]), &win, &mut buf);
         for m in buf.as_slice() {
             let mut q = *seed;
             for (k, &i) in plan.free.iter().enumerate() {
-                q[i] = m[k];
+                q[i] = m[k].t;
             }
             if polish {
                 if !self.polish(&[], &mut q, &Matrix3::identity(), Some(p), Some(&plan.free)) {
@@ -468,9 +553,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
                     q = polished;
                 }
             }
-            if self.wrap(&mut q, seed) {
-                out.push_unique(q, same());
-            }
+            self.keep(q, seed, &plan.free, polish, tight || polish, out);
         }
     }
 
@@ -560,31 +643,6 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
         }
     }
 
-    /// Moves every revolute joint by whole turns to its equivalent nearest `seed` within the limits;
-    /// `false` if some joint has no equivalent within them.
-    fn wrap(&self, q: &mut SVector<T, N>, seed: &SVector<T, N>) -> bool {
-        let turn = T::two_pi();
-        for (i, joint) in self.chain.joints().iter().enumerate() {
-            let limits = joint.limits();
-            if !q[i].is_finite() {
-                return false;
-            }
-            if joint.kind() == JointKind::Prismatic {
-                if !limits.contains(q[i]) {
-                    return false;
-                }
-                continue;
-            }
-            let x = q[i] + ((seed[i] - q[i]) / turn).round() * turn;
-            let candidates = if seed[i] >= x { [x, x + turn, x - turn] } else { [x, x - turn, x + turn] };
-            match candidates.into_iter().find(|&c| limits.contains(c)) {
-                Some(c) => q[i] = c,
-                None => return false,
-            }
-        }
-        true
-    }
-
     /// Solutions with the locked joint `lock` at `v` (the others at the seed's values).
     fn all_with(&self, target: &Goal<T>, seed: &SVector<T, N>, lock: Option<(usize, T)>) -> Solutions<T, N> {
         let mut s = *seed;
@@ -614,9 +672,9 @@ enum Goal<T: nalgebra::Scalar> {
     Position(Vector3<T>),
 }
 
-/// The `samples` values `lo + k step`, nearest to `s` first (no allocation, no sort: a walk outward
-/// from the sample nearest `s`, taking the nearer of the two next candidates).
-fn outward<T: RealField + Copy>(lo: T, step: T, samples: usize, s: T) -> impl Iterator<Item = T> {
+/// The indices `k` in `0..samples` of the values `lo + k step`, nearest to `s` first (no allocation,
+/// no sort: a walk outward from the sample nearest `s`, taking the nearer of the two next candidates).
+fn outward<T: RealField + Copy>(lo: T, step: T, samples: usize, s: T) -> impl Iterator<Item = usize> {
     let at = move |k: usize| lo + step * cv(k as f64);
     let centre = if step > T::zero() { ((s - lo) / step).round() } else { T::zero() };
     let c = num_index(centre, samples);
@@ -633,10 +691,10 @@ fn outward<T: RealField + Copy>(lo: T, step: T, samples: usize, s: T) -> impl It
         };
         if take_up {
             up += 1;
-            above.map(at)
+            above
         } else {
             down -= 1;
-            below.map(at)
+            below
         }
     })
 }
@@ -664,10 +722,10 @@ fn tail_locked(free: &[usize]) -> bool {
 
 fn family_of<T: RealField + Copy>(p: &Prepared6<T>) -> Family {
     match (&p.family, p.reversed.is_some()) {
-        (model::Pose6::Wrist { .. }, false) => Family::SphericalWrist,
-        (model::Pose6::Wrist { .. }, true) => Family::SphericalShoulder,
-        (model::Pose6::Parallel { .. }, false) => Family::ThreeParallel,
-        (model::Pose6::Parallel { .. }, true) => Family::ThreeParallelReversed,
+        (model::Pose6::Wrist(_), false) => Family::SphericalWrist,
+        (model::Pose6::Wrist(_), true) => Family::SphericalShoulder,
+        (model::Pose6::Parallel(_), false) => Family::ThreeParallel,
+        (model::Pose6::Parallel(_), true) => Family::ThreeParallelReversed,
     }
 }
 
@@ -675,11 +733,12 @@ fn finite_iso<T: RealField + Copy>(iso: &Isometry3<T>) -> bool {
     iso.translation.vector.iter().chain(iso.rotation.coords.iter()).all(|x| x.is_finite())
 }
 
-/// Values of a locked joint's range the search tries: a coarse pass, then a fine one.
-const SEARCH_SAMPLES: [usize; 3] = [13, 129, 1025];
+/// Levels of the search over a locked joint's range: level `l` has `3 2^l + 1` evenly spaced values
+/// (4, 7, 13, ..., 769), the previous level's and the midpoints between them.
+const SEARCH_LEVELS: usize = 9;
 
 /// Bisections toward the seed's value after the first feasible sample.
-const REFINE_STEPS: usize = 2;
+const REFINE_STEPS: usize = 1;
 
 /// The closed form as an [`IkSolver`]: the solution nearest the seed within the limits.
 ///
@@ -687,12 +746,13 @@ const REFINE_STEPS: usize = 2;
 /// position targets (`Position`, `PositionZeroRotation`, and `WeightedPose` with zero orientation
 /// weights) use [`Analytic::solve_position_all`]. The weights do not matter otherwise: every solution
 /// meets the target exactly. When a redundant chain has no solution within the limits with the locked
-/// joint at the seed's value, the locked joint's range is searched: 13 evenly spaced values (the whole
-/// range for a bounded joint, half a turn either side of the seed for a continuous one), nearest the
-/// seed's value first, then 129, then 1025 if none of those admits solutions; from the first value
-/// that does, 2 bisections toward the seed's value keep the nearest value that still does, and its
-/// solution nearest the seed is the answer. (A sampled search: a feasible interval narrower than the
-/// finest spacing can be missed.) The observer is never
+/// joint at the seed's value, the locked joint's range is searched, coarse to fine: 4 evenly spaced
+/// values (the whole range for a bounded joint, half a turn either side of the seed for a continuous
+/// one), nearest the seed's value first, then the 3 midpoints between them (7 values), then the 6
+/// midpoints of those (13), and so on to 769 values (a spacing of 1/768 of the range); from the first
+/// value that admits solutions, 1 bisection toward the seed's value keeps the nearer value if it
+/// still does, and its solution nearest the seed is the answer. (A sampled search: a feasible
+/// interval narrower than the finest spacing can be missed.) The observer is never
 /// called (nothing iterates); [`IkSolver::settings`] are the defaults, which this solver does not
 /// use. The returned [`Solution`] has 0 iterations and 0 restarts.
 ///
@@ -775,10 +835,13 @@ impl<T: RealField + Copy, const N: usize> IkSolver<T, N> for Analytic<T, N> {
                 let found = self.all_with(&goal, &seed_c, Some((i, v)));
                 found.nearest(seed).copied()
             };
-            // Coarse, then fine: evenly spaced values, nearest the seed's first.
-            for samples in SEARCH_SAMPLES {
-                let step = (hi - lo) / cv((samples - 1) as f64);
-                for v in outward(lo, step, samples, s) {
+            // Coarse, then fine: evenly spaced values, nearest the seed's first, each level trying
+            // only the midpoints the previous one did not.
+            for level in 0..SEARCH_LEVELS {
+                let intervals = 3usize << level;
+                let step = (hi - lo) / cv(intervals as f64);
+                for k in outward(lo, step, intervals + 1, s).filter(|k| level == 0 || k % 2 == 1) {
+                    let v = lo + step * cv(k as f64);
                     let Some(mut q) = feasible(v) else { continue };
                     // Bisect toward the seed's value between this value and the infeasible one a
                     // step nearer the seed, keeping the nearest feasible value found.
@@ -813,7 +876,7 @@ mod tests {
     #[test]
     fn outward_visits_every_sample_once_nearest_first() {
         for (lo, step, n, s) in [(0.0, 0.5, 9, 1.3), (-1.0, 0.25, 5, -3.0), (-1.0, 0.25, 5, 7.0), (0.0, 1.0, 1, 0.0)] {
-            let v: Vec<f64> = outward(lo, step, n, s).collect();
+            let v: Vec<f64> = outward(lo, step, n, s).map(|k| lo + step * k as f64).collect();
             assert_eq!(v.len(), n);
             let mut sorted = v.clone();
             sorted.sort_by(|a, b| a.partial_cmp(b).unwrap());
