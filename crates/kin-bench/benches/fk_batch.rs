@@ -3,9 +3,12 @@
 //! UR5 and excavator in f64 and f32, and the batch on 1 and 2 threads (rayon, over chunks):
 //! `cargo bench -p kin-bench --bench fk_batch`.
 //!
-//! Every measurement is one call over the same 4096 configurations within the limits; criterion's
-//! throughput line reads in configurations per second, and its time divided by 4096 is the time per
-//! configuration. The instruction set the lanes ran on is printed first.
+//! The scalar and batch rows are one call over the same 4096 configurations within the limits. The
+//! rayon rows run on 65536 configurations (in chunks of 512): each `install` on a pool costs a fixed
+//! wake-up of its threads (about 90 µs on the development VM), which would hide the second thread's
+//! gain at 4096. Criterion's throughput line reads in configurations per second; divide the time by
+//! the row's count for the time per configuration. The instruction set the lanes ran on is printed
+//! first.
 
 use std::hint::black_box;
 
@@ -15,6 +18,8 @@ use nalgebra::{IsometryMatrix3, RealField, SMatrix};
 use rayon::prelude::*;
 
 const COUNT: usize = 4096;
+/// Configurations per call in the rayon rows.
+const PARALLEL_COUNT: usize = 65536;
 /// Configurations per rayon task.
 const CHUNK: usize = 512;
 
@@ -28,6 +33,8 @@ fn pools() -> Vec<(usize, rayon::ThreadPool)> {
         .collect()
 }
 
+// The rayon rows' buffers (up to 22 MB) belong on the heap, not on the stack.
+#[allow(clippy::useless_vec)]
 fn robot<T: RealField + Copy + Send + Sync, const N: usize>(
     group: &mut BenchmarkGroup<'_, WallTime>,
     name: &str,
@@ -55,6 +62,10 @@ fn robot<T: RealField + Copy + Send + Sync, const N: usize>(
     group.bench_function(format!("{name}/jacobian/batch"), |b| {
         b.iter(|| chain.jacobian_batch(black_box(&qs), &mut js).is_ok())
     });
+    group.throughput(Throughput::Elements(PARALLEL_COUNT as u64));
+    let qs = kin_bench::configurations(chain, PARALLEL_COUNT);
+    let mut poses = vec![IsometryMatrix3::identity(); PARALLEL_COUNT];
+    let mut js = vec![SMatrix::<T, 6, N>::zeros(); PARALLEL_COUNT];
     for (threads, pool) in pools {
         group.bench_function(format!("{name}/fk/batch-rayon{threads}"), |b| {
             b.iter(|| {
@@ -75,6 +86,7 @@ fn robot<T: RealField + Copy + Send + Sync, const N: usize>(
             })
         });
     }
+    group.throughput(Throughput::Elements(COUNT as u64));
 }
 
 fn fk_batch(c: &mut Criterion) {

@@ -1,12 +1,12 @@
 //! Many configurations at once: forward kinematics and Jacobians on SIMD lanes.
 //!
-//! The batch functions cut the configurations into chunks of `W` (one configuration per lane, see
-//! `lanes.rs`), walk the chain once per chunk, and write each configuration's result to its own slot.
-//! The last, partial chunk is padded with zero configurations whose results are thrown away, so any
+//! The batch functions cut the configurations into chunks of `W` (one configuration per lane of a
+//! register, see `lanes.rs`), transpose each chunk's joint values into one register per joint, walk
+//! the chain once per chunk, and transpose the results back into each configuration's own slot. The
+//! last, partial chunk is padded with zero configurations whose results are thrown away, so any
 //! length works with the same code. For `f64` and `f32` the lane code is compiled for AVX-512, for
-//! AVX2 with FMA and for the baseline of the target (SSE2 on x86-64, NEON on AArch64), and the best
-//! one the CPU has is picked at run time by the `multiversion` crate (with the `std` feature; without
-//! it the choice is made when compiling, from the enabled target features). Other scalar types (dual
+//! AVX2 with FMA, for SSE4.2 and as plain scalar code, and the best one the CPU has is picked at run
+//! time (the `pulp` crate's detection: `std`'s, or `cpuid` without `std`). Other scalar types (dual
 //! numbers) run the scalar functions in a loop.
 
 // Lane loops index several arrays by the same lane number, the form the vectoriser handles best.
@@ -14,11 +14,9 @@
 
 use core::any::TypeId;
 
-use multiversion::multiversion;
-use multiversion::target::match_target;
 use nalgebra::{IsometryMatrix3, Matrix3, RealField, Rotation3, SMatrix, SVector, Translation3};
 
-use crate::lanes::{L, LaneFloat, sin_cos};
+use crate::lanes::{Isa, Kernel, LaneFloat, Lanes, MAX_W, sin_cos};
 use crate::{Chain, JointKind, KinError};
 
 /// The chain's constants in the lane scalar.
@@ -59,324 +57,294 @@ impl<F: LaneFloat, const N: usize> Params<F, N> {
 
 /// A 3-vector of lanes.
 #[derive(Clone, Copy)]
-struct V3<F, const W: usize> {
-    x: L<F, W>,
-    y: L<F, W>,
-    z: L<F, W>,
+struct V3<V> {
+    x: V,
+    y: V,
+    z: V,
 }
 
-impl<F: LaneFloat, const W: usize> V3<F, W> {
+impl<V: Copy> V3<V> {
     #[inline(always)]
-    fn splat(v: [F; 3]) -> Self {
-        V3 { x: L::splat(v[0]), y: L::splat(v[1]), z: L::splat(v[2]) }
+    fn splat<X: Lanes<V = V>>(x: X, v: [X::F; 3]) -> Self {
+        V3 { x: x.splat(v[0]), y: x.splat(v[1]), z: x.splat(v[2]) }
     }
     #[inline(always)]
-    fn add(self, o: Self) -> Self {
-        V3 { x: self.x + o.x, y: self.y + o.y, z: self.z + o.z }
+    fn zero<X: Lanes<V = V>>(x: X) -> Self {
+        let z = x.splat(X::F::ZERO);
+        V3 { x: z, y: z, z }
     }
     #[inline(always)]
-    fn sub(self, o: Self) -> Self {
-        V3 { x: self.x - o.x, y: self.y - o.y, z: self.z - o.z }
+    fn sub<X: Lanes<V = V>>(self, x: X, o: Self) -> Self {
+        V3 { x: x.sub(self.x, o.x), y: x.sub(self.y, o.y), z: x.sub(self.z, o.z) }
     }
-    /// Times one value per lane.
+    /// `self * s + o`, one value `s` per lane.
     #[inline(always)]
-    fn scale(self, s: L<F, W>) -> Self {
-        V3 { x: self.x * s, y: self.y * s, z: self.z * s }
+    fn mul_add<X: Lanes<V = V>>(self, x: X, s: V, o: Self) -> Self {
+        V3 { x: x.mul_add(self.x, s, o.x), y: x.mul_add(self.y, s, o.y), z: x.mul_add(self.z, s, o.z) }
     }
-    /// Times one constant.
+    /// `o - self * s`.
     #[inline(always)]
-    fn scale_c(self, s: F) -> Self {
-        V3 { x: self.x * s, y: self.y * s, z: self.z * s }
-    }
-    #[inline(always)]
-    fn cross(self, b: Self) -> Self {
-        V3 { x: self.y * b.z - self.z * b.y, y: self.z * b.x - self.x * b.z, z: self.x * b.y - self.y * b.x }
+    fn neg_mul_add<X: Lanes<V = V>>(self, x: X, s: V, o: Self) -> Self {
+        V3 { x: x.neg_mul_add(self.x, s, o.x), y: x.neg_mul_add(self.y, s, o.y), z: x.neg_mul_add(self.z, s, o.z) }
     }
     #[inline(always)]
-    fn get<T: RealField + Copy>(&self, l: usize) -> [T; 3] {
-        [self.x.0[l].to_real(), self.y.0[l].to_real(), self.z.0[l].to_real()]
+    fn scale<X: Lanes<V = V>>(self, x: X, s: V) -> Self {
+        V3 { x: x.mul(self.x, s), y: x.mul(self.y, s), z: x.mul(self.z, s) }
+    }
+    #[inline(always)]
+    fn cross<X: Lanes<V = V>>(self, x: X, b: Self) -> Self {
+        V3 {
+            x: x.neg_mul_add(self.z, b.y, x.mul(self.y, b.z)),
+            y: x.neg_mul_add(self.x, b.z, x.mul(self.z, b.x)),
+            z: x.neg_mul_add(self.y, b.x, x.mul(self.x, b.y)),
+        }
+    }
+    /// Stores the components to rows `k..k + 3` of `b`.
+    #[inline(always)]
+    fn store<X: Lanes<V = V>>(self, x: X, b: &mut [[X::F; MAX_W]], k: usize) {
+        x.store(self.x, &mut b[k]);
+        x.store(self.y, &mut b[k + 1]);
+        x.store(self.z, &mut b[k + 2]);
     }
 }
 
 /// A frame per lane: the rotation's columns and the origin.
 #[derive(Clone, Copy)]
-struct Frame<F, const W: usize> {
-    x: V3<F, W>,
-    y: V3<F, W>,
-    z: V3<F, W>,
-    p: V3<F, W>,
+struct Frame<V> {
+    x: V3<V>,
+    y: V3<V>,
+    z: V3<V>,
+    p: V3<V>,
 }
 
-impl<F: LaneFloat, const W: usize> Frame<F, W> {
-    /// The rotation times a constant vector.
+impl<V: Copy> Frame<V> {
+    /// The rotation times a constant vector, plus `o`.
     #[inline(always)]
-    fn rotate(&self, c: [F; 3]) -> V3<F, W> {
-        self.x.scale_c(c[0]).add(self.y.scale_c(c[1])).add(self.z.scale_c(c[2]))
+    fn rotate_add<X: Lanes<V = V>>(&self, x: X, c: [X::F; 3], o: V3<V>) -> V3<V> {
+        let (c0, c1, c2) = (x.splat(c[0]), x.splat(c[1]), x.splat(c[2]));
+        self.z.mul_add(x, c2, self.y.mul_add(x, c1, self.x.mul_add(x, c0, o)))
     }
 
-    /// The pose of lane `l` as an isometry.
+    /// Stores the frame to the rows of `b`: the columns x, y, z of the rotation, then the origin.
     #[inline(always)]
-    fn isometry<T: RealField + Copy>(&self, l: usize) -> IsometryMatrix3<T> {
-        let [xx, xy, xz] = self.x.get::<T>(l);
-        let [yx, yy, yz] = self.y.get::<T>(l);
-        let [zx, zy, zz] = self.z.get::<T>(l);
-        let [px, py, pz] = self.p.get::<T>(l);
-        IsometryMatrix3::from_parts(
-            Translation3::new(px, py, pz),
-            Rotation3::from_matrix_unchecked(Matrix3::new(xx, yx, zx, xy, yy, zy, xz, yz, zz)),
-        )
+    fn store<X: Lanes<V = V>>(&self, x: X, b: &mut [[X::F; MAX_W]; 12]) {
+        self.x.store(x, b, 0);
+        self.y.store(x, b, 3);
+        self.z.store(x, b, 6);
+        self.p.store(x, b, 9);
     }
 }
 
-/// The same walk as the scalar `Chain::walk`, on `W` configurations: returns frame {N}, and with
-/// `RECORD` stores the axis `z[i]` and origin `o[i]` of every frame {i+1}. (No closures here or in
-/// the other hot functions: a closure is compiled with the target features of the function that
-/// defines it, so one that LLVM declines to inline would run without the clone's instructions.)
+/// Where the walk puts each frame's axis and origin: nowhere (FK), or the arrays of a Jacobian.
+trait Record<V> {
+    fn record(&mut self, i: usize, z: V3<V>, o: V3<V>);
+}
+
+impl<V> Record<V> for () {
+    #[inline(always)]
+    fn record(&mut self, _: usize, _: V3<V>, _: V3<V>) {}
+}
+
+/// The axes `z[i]` and origins `o[i]` of the frames {i+1}.
+struct Axes<V, const N: usize> {
+    z: [V3<V>; N],
+    o: [V3<V>; N],
+}
+
+impl<V, const N: usize> Record<V> for Axes<V, N> {
+    #[inline(always)]
+    fn record(&mut self, i: usize, z: V3<V>, o: V3<V>) {
+        self.z[i] = z;
+        self.o[i] = o;
+    }
+}
+
+/// Up to `W` configurations transposed to one row of lanes per joint (zeros past `qs.len()`).
 #[inline(always)]
-fn walk<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize, const RECORD: bool>(
-    p: &Params<F, N>,
-    qs: &[SVector<T, N>; W],
-    z: &mut [V3<F, W>; N],
-    o: &mut [V3<F, W>; N],
-) -> Frame<F, W> {
+fn transpose<T: RealField + Copy, F: LaneFloat, const N: usize>(qs: &[SVector<T, N>]) -> [[F; MAX_W]; N] {
+    let mut b = [[F::ZERO; MAX_W]; N];
+    for (l, q) in qs.iter().enumerate() {
+        for i in 0..N {
+            b[i][l] = F::from_real(q[i]);
+        }
+    }
+    b
+}
+
+/// The same walk as the scalar `Chain::walk`, on the lanes: returns frame {N}, and gives `rec` the
+/// axis and origin of every frame {i+1}.
+#[inline(always)]
+fn walk<T: RealField + Copy, X: Lanes, R: Record<X::V>, const N: usize>(
+    x: X,
+    p: &Params<X::F, N>,
+    qs: &[[X::F; MAX_W]; N],
+    rec: &mut R,
+) -> Frame<X::V> {
     let mut f = Frame {
-        x: V3::splat(p.base_r[0]),
-        y: V3::splat(p.base_r[1]),
-        z: V3::splat(p.base_r[2]),
-        p: V3::splat(p.base_p),
+        x: V3::splat(x, p.base_r[0]),
+        y: V3::splat(x, p.base_r[1]),
+        z: V3::splat(x, p.base_r[2]),
+        p: V3::splat(x, p.base_p),
     };
     for i in 0..N {
-        let mut q = L::splat(F::ZERO);
-        for l in 0..W {
-            q.0[l] = F::from_real(qs[l][i]);
-        }
+        let q = x.load(&qs[i]);
         let (theta, d) = if p.revolute[i] {
-            (L::splat(p.theta[i]) + q, L::splat(p.d[i]))
+            (x.add(x.splat(p.theta[i]), q), x.splat(p.d[i]))
         } else {
-            (L::splat(p.theta[i]), L::splat(p.d[i]) + q)
+            (x.splat(p.theta[i]), x.add(x.splat(p.d[i]), q))
         };
-        let (st, ct) = sin_cos::<T, F, W>(theta);
-        let (ca, sa) = (p.ca[i], p.sa[i]);
-        let u = f.y.scale_c(ca).add(f.z.scale_c(sa));
-        let w = f.z.scale_c(ca).sub(f.y.scale_c(sa));
-        f = Frame {
-            x: f.x.scale(ct).add(u.scale(st)),
-            y: u.scale(ct).sub(f.x.scale(st)),
-            z: w,
-            p: f.p.add(f.x.scale_c(p.a[i])).add(w.scale(d)),
-        };
-        if RECORD {
-            z[i] = f.z;
-            o[i] = f.p;
-        }
+        let (st, ct) = sin_cos::<T, X>(x, theta);
+        let (ca, sa) = (x.splat(p.ca[i]), x.splat(p.sa[i]));
+        // RotX(alpha): u = y ca + z sa, w = z ca - y sa; then RotZ(theta) and the offsets a, d.
+        let u = f.z.mul_add(x, sa, f.y.scale(x, ca));
+        let w = f.y.neg_mul_add(x, sa, f.z.scale(x, ca));
+        let origin = w.mul_add(x, d, f.x.mul_add(x, x.splat(p.a[i]), f.p));
+        f = Frame { x: u.mul_add(x, st, f.x.scale(x, ct)), y: f.x.neg_mul_add(x, st, u.scale(x, ct)), z: w, p: origin };
+        rec.record(i, f.z, f.p);
     }
     f
 }
 
 /// `last * tool`, lane by lane.
 #[inline(always)]
-fn tool_frame<F: LaneFloat, const N: usize, const W: usize>(p: &Params<F, N>, f: &Frame<F, W>) -> Frame<F, W> {
+fn tool_frame<X: Lanes, const N: usize>(x: X, p: &Params<X::F, N>, f: &Frame<X::V>) -> Frame<X::V> {
+    let zero = V3::zero(x);
     Frame {
-        x: f.rotate(p.tool_r[0]),
-        y: f.rotate(p.tool_r[1]),
-        z: f.rotate(p.tool_r[2]),
-        p: f.p.add(f.rotate(p.tool_p)),
+        x: f.rotate_add(x, p.tool_r[0], zero),
+        y: f.rotate_add(x, p.tool_r[1], zero),
+        z: f.rotate_add(x, p.tool_r[2], zero),
+        p: f.rotate_add(x, p.tool_p, f.p),
     }
 }
 
+/// Writes the frames stored by [`Frame::store`] to `out`, one pose per lane.
 #[inline(always)]
-fn fk_chunk<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize>(
-    p: &Params<F, N>,
-    qs: &[SVector<T, N>; W],
-    out: &mut [IsometryMatrix3<T>; W],
-) {
-    let zero = L::splat(F::ZERO);
-    let mut unused = [V3 { x: zero, y: zero, z: zero }; N];
-    let mut unused_too = unused;
-    let tool = tool_frame(p, &walk::<T, F, N, W, false>(p, qs, &mut unused, &mut unused_too));
+fn write_poses<T: RealField + Copy, F: LaneFloat>(b: &[[F; MAX_W]; 12], out: &mut [IsometryMatrix3<T>]) {
     for (l, o) in out.iter_mut().enumerate() {
-        *o = tool.isometry(l);
-    }
-}
-
-#[inline(always)]
-fn jacobian_chunk<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize>(
-    p: &Params<F, N>,
-    qs: &[SVector<T, N>; W],
-    poses: Option<&mut [IsometryMatrix3<T>; W]>,
-    out: &mut [SMatrix<T, 6, N>; W],
-) {
-    let zero = L::splat(F::ZERO);
-    let mut z = [V3 { x: zero, y: zero, z: zero }; N];
-    let mut o = z;
-    let last = walk::<T, F, N, W, true>(p, qs, &mut z, &mut o);
-    let tool = tool_frame(p, &last);
-    if let Some(poses) = poses {
-        for (l, pose) in poses.iter_mut().enumerate() {
-            *pose = tool.isometry(l);
+        let mut v = [T::zero(); 12];
+        for k in 0..12 {
+            v[k] = b[k][l].to_real();
         }
-    }
-    for i in 0..N {
-        let (v, w) =
-            if p.revolute[i] { (z[i].cross(tool.p.sub(o[i])), z[i]) } else { (z[i], V3 { x: zero, y: zero, z: zero }) };
-        for (l, j) in out.iter_mut().enumerate() {
-            let [vx, vy, vz] = v.get::<T>(l);
-            let [wx, wy, wz] = w.get::<T>(l);
-            let mut col = j.fixed_view_mut::<6, 1>(0, i);
-            col[0] = vx;
-            col[1] = vy;
-            col[2] = vz;
-            col[3] = wx;
-            col[4] = wy;
-            col[5] = wz;
-        }
+        *o = IsometryMatrix3::from_parts(
+            Translation3::new(v[9], v[10], v[11]),
+            Rotation3::from_matrix_unchecked(Matrix3::new(v[0], v[3], v[6], v[1], v[4], v[7], v[2], v[5], v[8])),
+        );
     }
 }
-
-/// Pads the last, partial chunk of configurations with zeros.
+/// Poses of up to `W` configurations.
 #[inline(always)]
-fn padded<T: RealField + Copy, const N: usize, const W: usize>(rest: &[SVector<T, N>]) -> [SVector<T, N>; W] {
-    let mut q = [SVector::<T, N>::zeros(); W];
-    q[..rest.len()].copy_from_slice(rest);
-    q
-}
-
-#[inline(always)]
-fn fk_lanes<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize>(
-    p: &Params<F, N>,
+fn fk_chunk<T: RealField + Copy, X: Lanes, const N: usize>(
+    x: X,
+    p: &Params<X::F, N>,
     qs: &[SVector<T, N>],
     out: &mut [IsometryMatrix3<T>],
 ) {
-    let mut q_chunks = qs.chunks_exact(W);
-    let mut o_chunks = out.chunks_exact_mut(W);
-    for (q, o) in (&mut q_chunks).zip(&mut o_chunks) {
-        if let (Ok(q), Ok(o)) = (<&[SVector<T, N>; W]>::try_from(q), <&mut [IsometryMatrix3<T>; W]>::try_from(o)) {
-            fk_chunk(p, q, o);
-        }
-    }
-    let (q_rest, o_rest) = (q_chunks.remainder(), o_chunks.into_remainder());
-    if !q_rest.is_empty() {
-        let mut o = [IsometryMatrix3::identity(); W];
-        fk_chunk(p, &padded(q_rest), &mut o);
-        o_rest.copy_from_slice(&o[..o_rest.len()]);
-    }
+    let q = transpose(qs);
+    let tool = tool_frame(x, p, &walk::<T, X, (), N>(x, p, &q, &mut ()));
+    let mut b = [[X::F::ZERO; MAX_W]; 12];
+    tool.store(x, &mut b);
+    write_poses(&b, out);
 }
 
+/// Jacobians (and, if asked, poses) of up to `W` configurations.
 #[inline(always)]
-fn jacobian_lanes<T: RealField + Copy, F: LaneFloat, const N: usize, const W: usize>(
-    p: &Params<F, N>,
+fn jacobian_chunk<T: RealField + Copy, X: Lanes, const N: usize>(
+    x: X,
+    p: &Params<X::F, N>,
     qs: &[SVector<T, N>],
-    mut poses: Option<&mut [IsometryMatrix3<T>]>,
+    poses: Option<&mut [IsometryMatrix3<T>]>,
     out: &mut [SMatrix<T, 6, N>],
 ) {
-    let full = qs.len() / W * W;
-    let mut pc = [IsometryMatrix3::identity(); W];
-    for start in (0..full).step_by(W) {
-        let q = <&[SVector<T, N>; W]>::try_from(&qs[start..start + W]);
-        let jc = <&mut [SMatrix<T, 6, N>; W]>::try_from(&mut out[start..start + W]);
-        if let (Ok(q), Ok(jc)) = (q, jc) {
-            match poses.as_deref_mut() {
-                Some(poses) => {
-                    if let Ok(pc) = <&mut [IsometryMatrix3<T>; W]>::try_from(&mut poses[start..start + W]) {
-                        jacobian_chunk(p, q, Some(pc), jc);
-                    }
-                }
-                None => jacobian_chunk(p, q, None, jc),
+    let q = transpose(qs);
+    let mut axes = Axes { z: [V3::zero(x); N], o: [V3::zero(x); N] };
+    let tool = tool_frame(x, p, &walk::<T, X, _, N>(x, p, &q, &mut axes));
+    if let Some(poses) = poses {
+        let mut b = [[X::F::ZERO; MAX_W]; 12];
+        tool.store(x, &mut b);
+        write_poses(&b, poses);
+    }
+    let mut b = [[X::F::ZERO; MAX_W]; 6];
+    for i in 0..N {
+        let (z, o) = (axes.z[i], axes.o[i]);
+        if p.revolute[i] {
+            z.cross(x, tool.p.sub(x, o)).store(x, &mut b, 0);
+            z.store(x, &mut b, 3);
+        } else {
+            z.store(x, &mut b, 0);
+            V3::zero(x).store(x, &mut b, 3);
+        }
+        for (l, j) in out.iter_mut().enumerate() {
+            for r in 0..6 {
+                j[(r, i)] = b[r][l].to_real();
             }
         }
     }
-    let rest = qs.len() - full;
-    if rest > 0 {
-        let mut jc = [SMatrix::zeros(); W];
-        jacobian_chunk(p, &padded(&qs[full..]), Some(&mut pc), &mut jc);
-        out[full..].copy_from_slice(&jc[..rest]);
-        if let Some(poses) = poses {
-            poses[full..].copy_from_slice(&pc[..rest]);
+}
+/// Forward kinematics of every configuration, `W` at a time (the last group padded with zeros).
+struct Fk<'a, T, F, const N: usize> {
+    p: &'a Params<F, N>,
+    qs: &'a [SVector<T, N>],
+    out: &'a mut [IsometryMatrix3<T>],
+}
+
+impl<T: RealField + Copy, F: LaneFloat, const N: usize> Kernel for Fk<'_, T, F, N> {
+    type F = F;
+    type Output = ();
+    #[inline(always)]
+    fn run<X: Lanes<F = F>>(self, x: X) {
+        for (q, o) in self.qs.chunks(X::W).zip(self.out.chunks_mut(X::W)) {
+            fk_chunk(x, self.p, q, o);
         }
     }
 }
 
-// The clones. Lane widths fill one vector register per value: 512, 256 or 128 bits. The AVX-512
-// clone is chosen only on CPUs with Ice Lake's AVX-512 extensions (multiversion's rule, to avoid the
-// clock penalties of older AVX-512 parts); others run the AVX2 clone.
+/// Jacobians (and poses, if given) of every configuration, `W` at a time.
+struct Jacobians<'a, T, F, const N: usize> {
+    p: &'a Params<F, N>,
+    qs: &'a [SVector<T, N>],
+    poses: Option<&'a mut [IsometryMatrix3<T>]>,
+    out: &'a mut [SMatrix<T, 6, N>],
+}
 
-#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx2+fma", "x86_64+avx2+fma"))]
-fn fk_f64<T: RealField + Copy, const N: usize>(
-    p: &Params<f64, N>,
-    qs: &[SVector<T, N>],
-    out: &mut [IsometryMatrix3<T>],
-) {
-    match_target! {
-        "x86_64+avx512f" => fk_lanes::<T, f64, N, 8>(p, qs, out),
-        "x86_64+avx2" => fk_lanes::<T, f64, N, 4>(p, qs, out),
-        _ => fk_lanes::<T, f64, N, 2>(p, qs, out),
+impl<T: RealField + Copy, F: LaneFloat, const N: usize> Kernel for Jacobians<'_, T, F, N> {
+    type F = F;
+    type Output = ();
+    #[inline(always)]
+    fn run<X: Lanes<F = F>>(self, x: X) {
+        let (w, qs, out) = (X::W, self.qs, self.out);
+        match self.poses {
+            Some(poses) => {
+                for ((q, j), pose) in qs.chunks(w).zip(out.chunks_mut(w)).zip(poses.chunks_mut(w)) {
+                    jacobian_chunk(x, self.p, q, Some(pose), j);
+                }
+            }
+            None => {
+                for (q, j) in qs.chunks(w).zip(out.chunks_mut(w)) {
+                    jacobian_chunk(x, self.p, q, None, j);
+                }
+            }
+        }
     }
 }
 
-#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx2+fma", "x86_64+avx2+fma"))]
-fn fk_f32<T: RealField + Copy, const N: usize>(
-    p: &Params<f32, N>,
-    qs: &[SVector<T, N>],
-    out: &mut [IsometryMatrix3<T>],
-) {
-    match_target! {
-        "x86_64+avx512f" => fk_lanes::<T, f32, N, 16>(p, qs, out),
-        "x86_64+avx2" => fk_lanes::<T, f32, N, 8>(p, qs, out),
-        _ => fk_lanes::<T, f32, N, 4>(p, qs, out),
-    }
-}
-
-#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx2+fma", "x86_64+avx2+fma"))]
-fn jacobian_f64<T: RealField + Copy, const N: usize>(
-    p: &Params<f64, N>,
-    qs: &[SVector<T, N>],
-    poses: Option<&mut [IsometryMatrix3<T>]>,
-    out: &mut [SMatrix<T, 6, N>],
-) {
-    match_target! {
-        "x86_64+avx512f" => jacobian_lanes::<T, f64, N, 8>(p, qs, poses, out),
-        "x86_64+avx2" => jacobian_lanes::<T, f64, N, 4>(p, qs, poses, out),
-        _ => jacobian_lanes::<T, f64, N, 2>(p, qs, poses, out),
-    }
-}
-
-#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx2+fma", "x86_64+avx2+fma"))]
-fn jacobian_f32<T: RealField + Copy, const N: usize>(
-    p: &Params<f32, N>,
-    qs: &[SVector<T, N>],
-    poses: Option<&mut [IsometryMatrix3<T>]>,
-    out: &mut [SMatrix<T, 6, N>],
-) {
-    match_target! {
-        "x86_64+avx512f" => jacobian_lanes::<T, f32, N, 16>(p, qs, poses, out),
-        "x86_64+avx2" => jacobian_lanes::<T, f32, N, 8>(p, qs, poses, out),
-        _ => jacobian_lanes::<T, f32, N, 4>(p, qs, poses, out),
-    }
-}
-
-#[multiversion(targets("x86_64+avx512f+avx512vl+avx512dq+avx2+fma", "x86_64+avx2+fma"))]
-fn selected() -> &'static str {
-    match_target! {
-        "x86_64+avx512f" => "avx512",
-        "x86_64+avx2" => "avx2",
-        "x86_64" => "sse2",
-        _ => "baseline",
-    }
+/// Runs `k` on the best instruction set of the CPU.
+fn dispatch<K: Kernel>(k: K) {
+    // `Isa::best` is available, so `run` runs `k` (the scalar set is always available).
+    let _ = Isa::best().run(k);
 }
 
 /// Which compiled version of the lane code [`Chain::fk_batch`] and [`Chain::jacobian_batch`] run on
-/// this CPU for `f32` and `f64`: `"avx512"` (8 `f64` or 16 `f32` configurations per instruction),
-/// `"avx2"` (4 or 8, with FMA available), `"sse2"` (2 or 4, the x86-64 baseline) or `"baseline"` (the
-/// target's baseline vector unit elsewhere, e.g. NEON on AArch64, or plain scalar code where it has
-/// none). Chosen once, at the first call, from the CPU's features (with the `std` feature; without
-/// it, from the target features enabled when compiling).
+/// this CPU for `f32` and `f64`: `"avx512"` (x86-64-v4: 8 `f64` or 16 `f32` configurations per
+/// instruction, with FMA), `"avx2"` (x86-64-v3: 4 or 8, with FMA), `"sse4.2"` (x86-64-v2: 2 or 4) or
+/// `"scalar"` (one configuration at a time: other targets, and x86 CPUs without SSE4.2). Detected
+/// from the CPU's features at run time (by `std`, or by `cpuid` without `std`).
 ///
 /// ```
 /// let isa = kin_core::batch_instruction_set();
-/// assert!(["avx512", "avx2", "sse2", "baseline"].contains(&isa));
+/// assert!(["avx512", "avx2", "sse4.2", "scalar"].contains(&isa));
 /// ```
 pub fn batch_instruction_set() -> &'static str {
-    selected()
+    Isa::best().name()
 }
 
 fn check_len(expected: usize, found: usize, what: &'static str) -> Result<(), KinError> {
@@ -387,11 +355,11 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
     /// Forward kinematics of many configurations: `out[k] = self.fk_matrix(&qs[k])`, computed on SIMD
     /// lanes for `f32` and `f64`.
     ///
-    /// Configurations are processed 2 to 16 at a time, one per vector lane, with the instruction set
+    /// Configurations are processed up to 16 at a time, one per vector lane, with the instruction set
     /// chosen at run time ([`batch_instruction_set`]); any length works (the last, partial group is
     /// padded). Each result equals [`Chain::fk_matrix`] to about 1e-15 relative to the chain's size in
-    /// `f64` and 1e-6 in `f32`: the lanes compute the same products in the same order, with their own
-    /// `sin_cos` (within 2 ulp of the library's). Other scalar types (dual numbers) call
+    /// `f64` and 1e-6 in `f32`: the lanes compute the same products in the same order, fused into
+    /// multiply-adds where the CPU has FMA, with their own `sin_cos` (within 2 ulp of the library's). Other scalar types (dual numbers) call
     /// [`Chain::fk_matrix`] in a loop. Allocates nothing. A configuration with a non-finite value
     /// gives a non-finite pose in its own slot only; the other results are unaffected.
     ///
@@ -417,9 +385,9 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
     pub fn fk_batch(&self, qs: &[SVector<T, N>], out: &mut [IsometryMatrix3<T>]) -> Result<(), KinError> {
         check_len(qs.len(), out.len(), "out")?;
         if TypeId::of::<T>() == TypeId::of::<f64>() {
-            fk_f64(&Params::<f64, N>::new(self), qs, out);
+            dispatch(Fk { p: &Params::<f64, N>::new(self), qs, out });
         } else if TypeId::of::<T>() == TypeId::of::<f32>() {
-            fk_f32(&Params::<f32, N>::new(self), qs, out);
+            dispatch(Fk { p: &Params::<f32, N>::new(self), qs, out });
         } else {
             for (q, o) in qs.iter().zip(out.iter_mut()) {
                 *o = self.fk_matrix(q);
@@ -455,9 +423,9 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
     pub fn jacobian_batch(&self, qs: &[SVector<T, N>], out: &mut [SMatrix<T, 6, N>]) -> Result<(), KinError> {
         check_len(qs.len(), out.len(), "out")?;
         if TypeId::of::<T>() == TypeId::of::<f64>() {
-            jacobian_f64(&Params::<f64, N>::new(self), qs, None, out);
+            dispatch(Jacobians { p: &Params::<f64, N>::new(self), qs, poses: None, out });
         } else if TypeId::of::<T>() == TypeId::of::<f32>() {
-            jacobian_f32(&Params::<f32, N>::new(self), qs, None, out);
+            dispatch(Jacobians { p: &Params::<f32, N>::new(self), qs, poses: None, out });
         } else {
             for (q, o) in qs.iter().zip(out.iter_mut()) {
                 *o = self.jacobian(q);
@@ -496,9 +464,9 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
         check_len(qs.len(), poses.len(), "poses")?;
         check_len(qs.len(), jacobians.len(), "jacobians")?;
         if TypeId::of::<T>() == TypeId::of::<f64>() {
-            jacobian_f64(&Params::<f64, N>::new(self), qs, Some(poses), jacobians);
+            dispatch(Jacobians { p: &Params::<f64, N>::new(self), qs, poses: Some(poses), out: jacobians });
         } else if TypeId::of::<T>() == TypeId::of::<f32>() {
-            jacobian_f32(&Params::<f32, N>::new(self), qs, Some(poses), jacobians);
+            dispatch(Jacobians { p: &Params::<f32, N>::new(self), qs, poses: Some(poses), out: jacobians });
         } else {
             for ((q, p), j) in qs.iter().zip(poses.iter_mut()).zip(jacobians.iter_mut()) {
                 (*p, *j) = self.fk_and_jacobian(q);
@@ -535,36 +503,40 @@ mod tests {
         (0..n).map(|k| SVector::from_fn(|i, _| nalgebra::convert(((k * 3 + i * 7) % 23) as f64 * 0.4 - 4.4))).collect()
     }
 
-    /// Every lane width that a clone uses, called directly (the machine running the tests picks one
-    /// clone; this runs the others' lane code), on lengths around the chunk sizes.
-    fn widths<T: RealField + Copy, F: LaneFloat, const W: usize>(tol: f64) {
+    /// Every instruction set this CPU has, called directly (the batch functions pick the best; this
+    /// runs the others' lane code too), on lengths around their register widths.
+    fn every_isa<T: RealField + Copy, F: LaneFloat>(tol: f64) {
         let chain = chain::<T>();
         let p = Params::<F, 3>::new(&chain);
-        for n in [0, 1, W - 1, W, W + 1, 3 * W + 2] {
-            let q = qs::<T>(n);
-            let mut poses = vec![IsometryMatrix3::identity(); n];
-            let mut js = vec![SMatrix::zeros(); n];
-            let mut both = (vec![IsometryMatrix3::identity(); n], vec![SMatrix::zeros(); n]);
-            fk_lanes::<T, F, 3, W>(&p, &q, &mut poses);
-            jacobian_lanes::<T, F, 3, W>(&p, &q, None, &mut js);
-            jacobian_lanes::<T, F, 3, W>(&p, &q, Some(&mut both.0), &mut both.1);
-            for k in 0..n {
-                let (rp, rj) = chain.fk_and_jacobian(&q[k]);
-                let dp = (poses[k].to_homogeneous() - rp.to_homogeneous()).abs().max();
-                let dj = (js[k] - rj).abs().max();
-                assert!(crate::chain::to_f64(dp) < tol && crate::chain::to_f64(dj) < tol, "W {W}, n {n}, k {k}");
-                assert_eq!((both.0[k], both.1[k]), (poses[k], js[k]));
+        let mut ran = 0;
+        for isa in Isa::ALL {
+            for n in [0, 1, 2, 3, 4, 5, 7, 8, 9, 15, 16, 17, 50] {
+                let q = qs::<T>(n);
+                let mut poses = vec![IsometryMatrix3::identity(); n];
+                let mut js = vec![SMatrix::zeros(); n];
+                let mut both = (vec![IsometryMatrix3::identity(); n], vec![SMatrix::zeros(); n]);
+                if isa.run(Fk { p: &p, qs: &q, out: &mut poses }).is_none() {
+                    continue;
+                }
+                ran += 1;
+                let _ = isa.run(Jacobians { p: &p, qs: &q, poses: None, out: &mut js });
+                let _ = isa.run(Jacobians { p: &p, qs: &q, poses: Some(&mut both.0), out: &mut both.1 });
+                for k in 0..n {
+                    let (rp, rj) = chain.fk_and_jacobian(&q[k]);
+                    let dp = (poses[k].to_homogeneous() - rp.to_homogeneous()).abs().max();
+                    let dj = (js[k] - rj).abs().max();
+                    let ok = crate::chain::to_f64(dp) < tol && crate::chain::to_f64(dj) < tol;
+                    assert!(ok, "{isa:?}, n {n}, k {k}");
+                    assert_eq!((both.0[k], both.1[k]), (poses[k], js[k]));
+                }
             }
         }
+        assert!(ran > 0);
     }
 
     #[test]
-    fn every_lane_width_matches_the_scalar_functions() {
-        widths::<f64, f64, 2>(1e-12);
-        widths::<f64, f64, 4>(1e-12);
-        widths::<f64, f64, 8>(1e-12);
-        widths::<f32, f32, 4>(1e-5);
-        widths::<f32, f32, 8>(1e-5);
-        widths::<f32, f32, 16>(1e-5);
+    fn every_instruction_set_matches_the_scalar_functions() {
+        every_isa::<f64, f64>(1e-12);
+        every_isa::<f32, f32>(1e-5);
     }
 }

@@ -44,7 +44,10 @@ fn check<const N: usize>(rows: [Row; N], base: Isometry3<f64>, tool: Isometry3<f
 }
 
 /// With `scaled`, tolerances are relative to the largest entry of the scalar result (prismatic joints
-/// with huge values put the tool far away, where 1e-12 m is below the spacing of f64 numbers).
+/// with huge values put the tool far away, where 1e-12 m is below the spacing of f64 numbers). For a
+/// Jacobian that is the larger of its own entries and the tool position's: its linear block is
+/// `z x (p - o)`, a difference of two such positions, whose rounding (fused multiply-adds on the
+/// lanes, separate ones in the scalar code) is relative to their size, not to the difference's.
 fn check_scaled<const N: usize>(
     rows: [Row; N],
     base: Isometry3<f64>,
@@ -66,7 +69,7 @@ fn check_scaled<const N: usize>(
         let s = |m: f64| if scaled { 1.0f64.max(m) } else { 1.0 };
         let (dp, dj) = (pose_diff(p, &rp), (j - rj).abs().max());
         assert!(dp < 1e-12 * s(rp.translation.vector.abs().max()), "f64 fk at {q}: {dp:e}");
-        assert!(dj < 1e-12 * s(rj.abs().max()), "f64 jacobian at {q}: {dj:e}");
+        assert!(dj < 1e-12 * s(rj.abs().max().max(rp.translation.vector.abs().max())), "f64 jacobian at {q}: {dj:e}");
     }
     let (mut poses2, mut js2) = (vec![IsometryMatrix3::identity(); qs.len()], vec![SMatrix::zeros(); qs.len()]);
     c64.fk_and_jacobian_batch(&q64, &mut poses2, &mut js2).unwrap();
@@ -81,7 +84,7 @@ fn check_scaled<const N: usize>(
         let s = |m: f32| if scaled { 1.0f32.max(m) } else { 1.0 };
         let (dp, dj) = (pose_diff(p, &rp), (j - rj).abs().max());
         assert!(dp < 1e-5 * s(rp.translation.vector.abs().max()), "f32 fk at {q}: {dp:e}");
-        assert!(dj < 1e-5 * s(rj.abs().max()), "f32 jacobian at {q}: {dj:e}");
+        assert!(dj < 1e-5 * s(rj.abs().max().max(rp.translation.vector.abs().max())), "f32 jacobian at {q}: {dj:e}");
     }
 }
 
