@@ -159,16 +159,31 @@ impl<V, const N: usize> Record<V> for Axes<V, N> {
     }
 }
 
-/// Up to `W` configurations transposed to one row of lanes per joint (zeros past `qs.len()`).
-#[inline(always)]
-fn transpose<T: RealField + Copy, F: LaneFloat, const N: usize>(qs: &[SVector<T, N>]) -> [[F; MAX_W]; N] {
-    let mut b = [[F::ZERO; MAX_W]; N];
-    for (l, q) in qs.iter().enumerate() {
-        for i in 0..N {
-            b[i][l] = F::from_real(q[i]);
+/// The transposition buffers of one kernel call, reused from chunk to chunk (so that they are set to
+/// zero once, not per chunk): one row of lanes per joint, per frame entry, per Jacobian row.
+struct Buffers<F, const N: usize> {
+    q: [[F; MAX_W]; N],
+    frame: [[F; MAX_W]; 12],
+    column: [[F; MAX_W]; 6],
+}
+
+impl<F: LaneFloat, const N: usize> Buffers<F, N> {
+    #[inline(always)]
+    fn new() -> Self {
+        Buffers { q: [[F::ZERO; MAX_W]; N], frame: [[F::ZERO; MAX_W]; 12], column: [[F::ZERO; MAX_W]; 6] }
+    }
+
+    /// Transposes up to `W` configurations into `q`, one row of lanes per joint. Lanes past
+    /// `qs.len()` keep the previous chunk's values (zeros at first): a valid configuration whose
+    /// results are thrown away.
+    #[inline(always)]
+    fn load<T: RealField + Copy>(&mut self, qs: &[SVector<T, N>]) {
+        for (l, q) in qs.iter().enumerate() {
+            for i in 0..N {
+                self.q[i][l] = F::from_real(q[i]);
+            }
         }
     }
-    b
 }
 
 /// The same walk as the scalar `Chain::walk`, on the lanes: returns frame {N}, and gives `rec` the
@@ -236,14 +251,14 @@ fn write_poses<T: RealField + Copy, F: LaneFloat>(b: &[[F; MAX_W]; 12], out: &mu
 fn fk_chunk<T: RealField + Copy, X: Lanes, const N: usize>(
     x: X,
     p: &Params<X::F, N>,
+    b: &mut Buffers<X::F, N>,
     qs: &[SVector<T, N>],
     out: &mut [IsometryMatrix3<T>],
 ) {
-    let q = transpose(qs);
-    let tool = tool_frame(x, p, &walk::<T, X, (), N>(x, p, &q, &mut ()));
-    let mut b = [[X::F::ZERO; MAX_W]; 12];
-    tool.store(x, &mut b);
-    write_poses(&b, out);
+    b.load(qs);
+    let tool = tool_frame(x, p, &walk::<T, X, (), N>(x, p, &b.q, &mut ()));
+    tool.store(x, &mut b.frame);
+    write_poses(&b.frame, out);
 }
 
 /// Jacobians (and, if asked, poses) of up to `W` configurations.
@@ -251,35 +266,34 @@ fn fk_chunk<T: RealField + Copy, X: Lanes, const N: usize>(
 fn jacobian_chunk<T: RealField + Copy, X: Lanes, const N: usize>(
     x: X,
     p: &Params<X::F, N>,
+    (b, axes): (&mut Buffers<X::F, N>, &mut Axes<X::V, N>),
     qs: &[SVector<T, N>],
     poses: Option<&mut [IsometryMatrix3<T>]>,
     out: &mut [SMatrix<T, 6, N>],
 ) {
-    let q = transpose(qs);
-    let mut axes = Axes { z: [V3::zero(x); N], o: [V3::zero(x); N] };
-    let tool = tool_frame(x, p, &walk::<T, X, _, N>(x, p, &q, &mut axes));
+    b.load(qs);
+    let tool = tool_frame(x, p, &walk::<T, X, _, N>(x, p, &b.q, axes));
     if let Some(poses) = poses {
-        let mut b = [[X::F::ZERO; MAX_W]; 12];
-        tool.store(x, &mut b);
-        write_poses(&b, poses);
+        tool.store(x, &mut b.frame);
+        write_poses(&b.frame, poses);
     }
-    let mut b = [[X::F::ZERO; MAX_W]; 6];
     for i in 0..N {
         let (z, o) = (axes.z[i], axes.o[i]);
         if p.revolute[i] {
-            z.cross(x, tool.p.sub(x, o)).store(x, &mut b, 0);
-            z.store(x, &mut b, 3);
+            z.cross(x, tool.p.sub(x, o)).store(x, &mut b.column, 0);
+            z.store(x, &mut b.column, 3);
         } else {
-            z.store(x, &mut b, 0);
-            V3::zero(x).store(x, &mut b, 3);
+            z.store(x, &mut b.column, 0);
+            V3::zero(x).store(x, &mut b.column, 3);
         }
         for (l, j) in out.iter_mut().enumerate() {
             for r in 0..6 {
-                j[(r, i)] = b[r][l].to_real();
+                j[(r, i)] = b.column[r][l].to_real();
             }
         }
     }
 }
+
 /// Forward kinematics of every configuration, `W` at a time (the last group padded with zeros).
 struct Fk<'a, T, F, const N: usize> {
     p: &'a Params<F, N>,
@@ -292,8 +306,9 @@ impl<T: RealField + Copy, F: LaneFloat, const N: usize> Kernel for Fk<'_, T, F, 
     type Output = ();
     #[inline(always)]
     fn run<X: Lanes<F = F>>(self, x: X) {
+        let mut b = Buffers::new();
         for (q, o) in self.qs.chunks(X::W).zip(self.out.chunks_mut(X::W)) {
-            fk_chunk(x, self.p, q, o);
+            fk_chunk(x, self.p, &mut b, q, o);
         }
     }
 }
@@ -312,15 +327,16 @@ impl<T: RealField + Copy, F: LaneFloat, const N: usize> Kernel for Jacobians<'_,
     #[inline(always)]
     fn run<X: Lanes<F = F>>(self, x: X) {
         let (w, qs, out) = (X::W, self.qs, self.out);
+        let (mut b, mut axes) = (Buffers::new(), Axes { z: [V3::zero(x); N], o: [V3::zero(x); N] });
         match self.poses {
             Some(poses) => {
                 for ((q, j), pose) in qs.chunks(w).zip(out.chunks_mut(w)).zip(poses.chunks_mut(w)) {
-                    jacobian_chunk(x, self.p, q, Some(pose), j);
+                    jacobian_chunk(x, self.p, (&mut b, &mut axes), q, Some(pose), j);
                 }
             }
             None => {
                 for (q, j) in qs.chunks(w).zip(out.chunks_mut(w)) {
-                    jacobian_chunk(x, self.p, q, None, j);
+                    jacobian_chunk(x, self.p, (&mut b, &mut axes), q, None, j);
                 }
             }
         }

@@ -11,9 +11,9 @@
 //! The vectorised `sin_cos` follows the classical scheme of Cody and Waite (*Software Manual for the
 //! Elementary Functions*, 1980), as used by fdlibm: reduce `x = k pi/2 + r` with `|r| <= pi/4`, using
 //! `pi/2` split into three parts so that the products `k * part` are exact; evaluate sine and cosine
-//! of `r` by polynomials; and pick and negate them by the quadrant `k mod 4`. The polynomials are the
-//! Taylor series truncated where the next term is below half an ulp on `|r| <= pi/4`
-//! (through `r^17` and `r^18` in f64, `r^11` and `r^12` in f32). Arguments beyond
+//! of `r` by polynomials; and pick and negate them by the quadrant `k mod 4`. The polynomials are
+//! minimax approximations on `|r| <= pi/4`: fdlibm's in f64 (through `r^13` and `r^14`), Cephes' in
+//! f32 (through `r^7` and `r^8`). Arguments beyond
 //! [`LaneFloat::REDUCE_LIMIT`], where the three-part reduction loses accuracy, and non-finite
 //! arguments go to the scalar `sin_cos` of the library instead (per joint and chunk of lanes).
 
@@ -174,6 +174,8 @@ lanes!(
     as_mut_simd_f32s
 );
 
+// The coefficients are written as published (more digits than the type holds).
+#[allow(clippy::excessive_precision)]
 impl LaneFloat for f64 {
     const ZERO: f64 = 0.0;
     const TWO_OVER_PI: f64 = core::f64::consts::FRAC_2_PI;
@@ -183,26 +185,24 @@ impl LaneFloat for f64 {
     const PIO2: [f64; 3] = [1.570_796_326_734_125_6, 6.077_100_506_303_966e-11, 2.022_266_248_795_950_6e-21];
     // k <= 2^17 here, far inside the 2^20 for which k * PIO2[0] and k * PIO2[1] are exact.
     const REDUCE_LIMIT: f64 = 1.0e5;
+    // fdlibm's minimax polynomials for |r| <= pi/4 (k_sin.c, k_cos.c; Sun Microsystems, 1993):
+    // |sin r / r - (1 + r^2 S(r^2))| and |cos r - (1 - r^2 / 2 + r^4 C(r^2))| below 2^-58.
     const SIN: &'static [f64] = &[
-        -1.0 / 6.0,
-        1.0 / 120.0,
-        -1.0 / 5_040.0,
-        1.0 / 362_880.0,
-        -1.0 / 39_916_800.0,
-        1.0 / 6_227_020_800.0,
-        -1.0 / 1_307_674_368_000.0,
-        1.0 / 355_687_428_096_000.0,
+        -1.666_666_666_666_663_243_48e-1,
+        8.333_333_333_322_489_461_24e-3,
+        -1.984_126_982_985_794_931_34e-4,
+        2.755_731_370_707_006_767_89e-6,
+        -2.505_076_025_340_686_341_95e-8,
+        1.589_690_995_211_550_102_21e-10,
     ];
     const COS: &'static [f64] = &[
-        -1.0 / 2.0,
-        1.0 / 24.0,
-        -1.0 / 720.0,
-        1.0 / 40_320.0,
-        -1.0 / 3_628_800.0,
-        1.0 / 479_001_600.0,
-        -1.0 / 87_178_291_200.0,
-        1.0 / 20_922_789_888_000.0,
-        -1.0 / 6_402_373_705_728_000.0,
+        -0.5,
+        4.166_666_666_666_660_190_37e-2,
+        -1.388_888_888_887_410_957_49e-3,
+        2.480_158_728_947_672_941_78e-5,
+        -2.755_731_435_139_066_330_35e-7,
+        2.087_572_321_298_174_827_90e-9,
+        -1.135_964_755_778_819_482_65e-11,
     ];
     type Lanes<S: Simd, const FMA: bool> = F64s<S, FMA>;
     #[inline(always)]
@@ -223,6 +223,7 @@ impl LaneFloat for f64 {
     }
 }
 
+#[allow(clippy::excessive_precision)]
 impl LaneFloat for f32 {
     const ZERO: f32 = 0.0;
     const TWO_OVER_PI: f32 = core::f32::consts::FRAC_2_PI;
@@ -231,9 +232,9 @@ impl LaneFloat for f32 {
     const PIO2: [f32; 3] = [1.570_800_8, -4.453_584_6e-6, -8.705_516e-10];
     // k <= 2547 here, inside the 2^12 for which k * PIO2[0] and k * PIO2[1] are exact.
     const REDUCE_LIMIT: f32 = 4_000.0;
-    const SIN: &'static [f32] = &[-1.0 / 6.0, 1.0 / 120.0, -1.0 / 5_040.0, 1.0 / 362_880.0, -1.0 / 39_916_800.0];
-    const COS: &'static [f32] =
-        &[-1.0 / 2.0, 1.0 / 24.0, -1.0 / 720.0, 1.0 / 40_320.0, -1.0 / 3_628_800.0, 1.0 / 479_001_600.0];
+    // Cephes' minimax polynomials for |r| <= pi/4 (sinf.c; S. L. Moshier, 1989).
+    const SIN: &'static [f32] = &[-1.666_665_461_1e-1, 8.332_160_873_6e-3, -1.951_529_589_1e-4];
+    const COS: &'static [f32] = &[-0.5, 4.166_664_568_298_827e-2, -1.388_731_625_493_765e-3, 2.443_315_711_809_948e-5];
     type Lanes<S: Simd, const FMA: bool> = F32s<S, FMA>;
     #[inline(always)]
     fn lanes<S: Simd, const FMA: bool>(simd: S) -> F32s<S, FMA> {
@@ -488,6 +489,23 @@ mod tests {
             assert!(s[0].is_nan() && s[1].is_nan() && c[0].is_nan() && c[1].is_nan());
         }
         check_f32([3999.0, 4001.0, -1.0e6, 1.0e30, 0.1, 0.2, 0.3, 0.4]);
+    }
+
+    /// 40001 evenly spaced arguments in [-10, 10], every quadrant and both ends of each.
+    #[test]
+    fn a_dense_sweep_matches_std() {
+        let x64: Vec<f64> = (-20_000..=20_000).map(|k| f64::from(k) * 5e-4).collect();
+        for (s, c) in lanes_sin_cos(&x64) {
+            for ((x, s), c) in x64.iter().zip(&s).zip(&c) {
+                assert!((s - x.sin()).abs() <= 4e-16 && (c - x.cos()).abs() <= 4e-16, "{x}");
+            }
+        }
+        let x32: Vec<f32> = x64.iter().map(|&x| x as f32).collect();
+        for (s, c) in lanes_sin_cos(&x32) {
+            for ((x, s), c) in x32.iter().zip(&s).zip(&c) {
+                assert!((s - x.sin()).abs() <= 2.4e-7 && (c - x.cos()).abs() <= 2.4e-7, "{x}");
+            }
+        }
     }
 
     proptest! {
