@@ -67,34 +67,86 @@ pub struct Map {
     pub threads: usize,
 }
 
+/// Jacobians whose manipulabilities [`manipulabilities`] factorises side by side.
+const LANES: usize = 8;
+
 /// Yoshikawa's manipulability from a Jacobian: `sqrt(det(J J^T))` for `N >= 6`, `sqrt(det(J^T J))`
-/// below (the definition of `Chain::manipulability`), the determinant from an `L D L^T` factorisation
-/// of the symmetric positive semi-definite Gram matrix (a pivot that is not positive means a
-/// singular matrix: 0).
-#[allow(clippy::needless_range_loop)] // the triangular factorisation reads best with indices
+/// below (the definition of `Chain::manipulability`). See [`manipulabilities`].
 pub fn manipulability<const N: usize>(j: &SMatrix<f64, 6, N>) -> f64 {
+    let mut w = [0.0];
+    manipulabilities(std::slice::from_ref(j), &mut w);
+    w[0]
+}
+
+/// [`manipulability`] of every Jacobian in `js`, written to `out` (of the same length).
+///
+/// The determinant comes from an `L D L^T` factorisation of the symmetric positive semi-definite
+/// Gram matrix (a pivot that is not positive means a singular matrix: 0). [`LANES`] Jacobians are
+/// transposed side by side, lane by lane (`jt[r][i][l]` is entry `(r, i)` of Jacobian `l`), so that
+/// every step below is the same arithmetic on all of them: the loops over `l` vectorise, and the
+/// factorisations' chains of dependent divisions overlap.
+#[allow(clippy::needless_range_loop)] // the triangular factorisation reads best with indices
+pub fn manipulabilities<const N: usize>(js: &[SMatrix<f64, 6, N>], out: &mut [f64]) {
     let m = N.min(6);
-    let mut g = [[0.0f64; 6]; 6];
-    for r in 0..m {
-        for c in 0..=r {
-            g[r][c] = if N >= 6 { j.row(r).dot(&j.row(c)) } else { j.column(r).dot(&j.column(c)) };
-        }
-    }
-    let mut det = 1.0;
-    for k in 0..m {
-        let d = g[k][k];
-        if d <= 0.0 {
-            return 0.0;
-        }
-        det *= d;
-        for r in k + 1..m {
-            let f = g[r][k] / d;
-            for c in k + 1..=r {
-                g[r][c] -= f * g[c][k];
+    // Lanes past the end of the last chunk keep the previous chunk's values; their results are
+    // not written.
+    let mut jt = [[[0.0f64; LANES]; N]; 6];
+    for (js, out) in js.chunks(LANES).zip(out.chunks_mut(LANES)) {
+        for (l, j) in js.iter().enumerate() {
+            for i in 0..N {
+                for r in 0..6 {
+                    jt[r][i][l] = j[(r, i)];
+                }
             }
         }
+        // g[r][c][l]: entry (r, c) of lane l's Gram matrix, J J^T (N >= 6) or J^T J.
+        let mut g = [[[0.0f64; LANES]; 6]; 6];
+        for r in 0..m {
+            for c in 0..=r {
+                let mut s = [0.0f64; LANES];
+                if N >= 6 {
+                    for i in 0..N {
+                        for l in 0..LANES {
+                            s[l] += jt[r][i][l] * jt[c][i][l];
+                        }
+                    }
+                } else {
+                    for k in 0..6 {
+                        for l in 0..LANES {
+                            s[l] += jt[k][r][l] * jt[k][c][l];
+                        }
+                    }
+                }
+                g[r][c] = s;
+            }
+        }
+        let mut det = [1.0f64; LANES];
+        let mut singular = [false; LANES];
+        for k in 0..m {
+            let mut inv = [0.0; LANES];
+            for l in 0..LANES {
+                let d = g[k][k][l];
+                singular[l] |= d <= 0.0;
+                det[l] *= d;
+                // A singular lane goes on with a unit pivot; its result is 0 all the same.
+                inv[l] = if d > 0.0 { 1.0 / d } else { 1.0 };
+            }
+            for r in k + 1..m {
+                let mut f = [0.0; LANES];
+                for l in 0..LANES {
+                    f[l] = g[r][k][l] * inv[l];
+                }
+                for c in k + 1..=r {
+                    for l in 0..LANES {
+                        g[r][c][l] -= f[l] * g[c][k][l];
+                    }
+                }
+            }
+        }
+        for (l, o) in out.iter_mut().enumerate() {
+            *o = if singular[l] { 0.0 } else { det[l].sqrt() };
+        }
     }
-    det.sqrt()
 }
 
 fn sample<const N: usize>(chain: &Chain<f64, N>, rng: &mut SplitMix64) -> SVector<f64, N> {
@@ -136,6 +188,7 @@ pub fn map<const N: usize>(robot: &str, chain: &Chain<f64, N>, samples: usize) -
                     let mut qs = vec![SVector::<f64, N>::zeros(); BLOCK];
                     let mut poses = vec![IsometryMatrix3::identity(); BLOCK];
                     let mut js = vec![SMatrix::<f64, 6, N>::zeros(); BLOCK];
+                    let mut ws = vec![0.0; BLOCK];
                     for b in (t..blocks).step_by(threads) {
                         let n = BLOCK.min(samples - b * BLOCK);
                         let mut rng = SplitMix64(b as u64);
@@ -145,8 +198,8 @@ pub fn map<const N: usize>(robot: &str, chain: &Chain<f64, N>, samples: usize) -
                         if chain.fk_and_jacobian_batch(&qs[..n], &mut poses[..n], &mut js[..n]).is_err() {
                             unreachable!("the slices have the same length");
                         }
-                        for (pose, j) in poses[..n].iter().zip(&js[..n]) {
-                            let w = manipulability(j);
+                        manipulabilities(&js[..n], &mut ws[..n]);
+                        for (pose, &w) in poses[..n].iter().zip(&ws[..n]) {
                             bins.max = bins.max.max(w);
                             let p = pose.translation.vector - base;
                             if p.y.abs() > half_thickness {
