@@ -4,9 +4,11 @@
 //! `cargo bench -p kin-bench --bench fk_batch`.
 //!
 //! The scalar and batch rows are one call over the same 4096 configurations within the limits. The
-//! rayon rows run on 65536 configurations (in chunks of 512): each `install` on a pool costs a fixed
-//! wake-up of its threads (about 90 µs on the development VM), which would hide the second thread's
-//! gain at 4096. Criterion's throughput line reads in configurations per second; divide the time by
+//! rayon rows run on 65536 configurations (in chunks of 512), beside one direct call on the same
+//! 65536 (`batch-65536`): each `install` on a pool costs a fixed wake-up of its threads (about
+//! 90 µs on the development VM), which would hide the second thread's gain at 4096, and 65536
+//! results no longer fit in the caches, so the direct call at that size is the 2-thread row's
+//! baseline. Criterion's throughput line reads in configurations per second; divide the time by
 //! the row's count for the time per configuration. The instruction set the lanes ran on is printed
 //! first.
 
@@ -66,6 +68,12 @@ fn robot<T: RealField + Copy + Send + Sync, const N: usize>(
     let qs = kin_bench::configurations(chain, PARALLEL_COUNT);
     let mut poses = vec![IsometryMatrix3::identity(); PARALLEL_COUNT];
     let mut js = vec![SMatrix::<T, 6, N>::zeros(); PARALLEL_COUNT];
+    group.bench_function(format!("{name}/fk/batch-{PARALLEL_COUNT}"), |b| {
+        b.iter(|| chain.fk_batch(black_box(&qs), &mut poses).is_ok())
+    });
+    group.bench_function(format!("{name}/jacobian/batch-{PARALLEL_COUNT}"), |b| {
+        b.iter(|| chain.jacobian_batch(black_box(&qs), &mut js).is_ok())
+    });
     for (threads, pool) in pools {
         group.bench_function(format!("{name}/fk/batch-rayon{threads}"), |b| {
             b.iter(|| {
