@@ -160,17 +160,17 @@ impl<V, const N: usize> Record<V> for Axes<V, N> {
 }
 
 /// The transposition buffers of one kernel call, reused from chunk to chunk (so that they are set to
-/// zero once, not per chunk): one row of lanes per joint, per frame entry, per Jacobian row.
+/// zero once, not per chunk): one row of lanes per joint, per frame entry, per Jacobian entry.
 struct Buffers<F, const N: usize> {
     q: [[F; MAX_W]; N],
     frame: [[F; MAX_W]; 12],
-    column: [[F; MAX_W]; 6],
+    columns: [[[F; MAX_W]; 6]; N],
 }
 
 impl<F: LaneFloat, const N: usize> Buffers<F, N> {
     #[inline(always)]
     fn new() -> Self {
-        Buffers { q: [[F::ZERO; MAX_W]; N], frame: [[F::ZERO; MAX_W]; 12], column: [[F::ZERO; MAX_W]; 6] }
+        Buffers { q: [[F::ZERO; MAX_W]; N], frame: [[F::ZERO; MAX_W]; 12], columns: [[[F::ZERO; MAX_W]; 6]; N] }
     }
 
     /// Transposes up to `W` configurations into `q`, one row of lanes per joint. Lanes past
@@ -279,16 +279,20 @@ fn jacobian_chunk<T: RealField + Copy, X: Lanes, const N: usize>(
     }
     for i in 0..N {
         let (z, o) = (axes.z[i], axes.o[i]);
+        let column = &mut b.columns[i];
         if p.revolute[i] {
-            z.cross(x, tool.p.sub(x, o)).store(x, &mut b.column, 0);
-            z.store(x, &mut b.column, 3);
+            z.cross(x, tool.p.sub(x, o)).store(x, column, 0);
+            z.store(x, column, 3);
         } else {
-            z.store(x, &mut b.column, 0);
-            V3::zero(x).store(x, &mut b.column, 3);
+            z.store(x, column, 0);
+            V3::zero(x).store(x, column, 3);
         }
-        for (l, j) in out.iter_mut().enumerate() {
+    }
+    // One Jacobian at a time, so that each is written front to back.
+    for (l, j) in out.iter_mut().enumerate() {
+        for i in 0..N {
             for r in 0..6 {
-                j[(r, i)] = b.column[r][l].to_real();
+                j[(r, i)] = b.columns[i][r][l].to_real();
             }
         }
     }
