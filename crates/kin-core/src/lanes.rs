@@ -17,8 +17,6 @@
 //! [`LaneFloat::REDUCE_LIMIT`], where the three-part reduction loses accuracy, and non-finite
 //! arguments go to the scalar `sin_cos` of the library instead (per joint and chunk of lanes).
 
-use core::ops::{Add, Mul, Neg, Sub};
-
 use nalgebra::RealField;
 use pulp::Simd;
 
@@ -27,9 +25,7 @@ use pulp::Simd;
 pub(crate) const MAX_W: usize = 16;
 
 /// A lane element: `f32` or `f64`, with the constants of its `sin_cos`.
-pub(crate) trait LaneFloat:
-    Copy + PartialOrd + Add<Output = Self> + Sub<Output = Self> + Mul<Output = Self> + Neg<Output = Self> + 'static
-{
+pub(crate) trait LaneFloat: Copy + 'static {
     const ZERO: Self;
     const TWO_OVER_PI: Self;
     /// `1.5 * 2^(mantissa bits)`: `(v + M) - M` rounds `v` to the nearest integer for `|v| < 2^(bits-1)`.
