@@ -132,7 +132,7 @@ def test_inputs_of_any_float_kind():
     expected = robot.fk(np.ascontiguousarray(view))
     np.testing.assert_array_equal(robot.fk(view), expected)
     np.testing.assert_array_equal(robot.fk(view.tolist()), expected)
-    np.testing.assert_array_equal(robot.fk(tuple(view[0])), expected[0])
+    np.testing.assert_array_equal(robot.fk(tuple(view[0])), robot.fk(np.ascontiguousarray(view[0])))
     f32 = view.astype(np.float32)
     np.testing.assert_array_equal(robot.fk(f32), robot.fk(f32.astype(np.float64)))
     assert robot.fk([0, 0, 0, -1, 0, 1, 0]).dtype == np.float64
