@@ -286,6 +286,36 @@ fn restarts_are_deterministic() {
     assert!(c.q != a.q || c.restarts != a.restarts);
 }
 
+/// The first restart starts from the limit centres (unless the seed is there), the others from the
+/// generator's draws; `centres_first: false` draws them all.
+#[test]
+fn the_first_restart_starts_from_the_limit_centres() {
+    let panda = robots::panda::<f64>();
+    let goal = Target::Pose(panda.fk(&SVector::from_column_slice(&[0.3, -0.4, 0.2, -2.0, 0.1, 1.8, 0.5])));
+    let seed = panda.clamp_to_limits(&SVector::from_element(2.5));
+    let starts = |solver: Restarts<DampedLeastSquares>, seed: &SVector<f64, 7>| {
+        let mut trace = Trace::default();
+        let _ = solver.solve_observed(&panda, &goal, seed, &mut trace);
+        // The first iterate of every attempt is its start.
+        let mut firsts: Vec<SVector<f64, 7>> = Vec::new();
+        for it in &trace.iterations {
+            if it.index == 0 {
+                firsts.push(it.q);
+            }
+        }
+        firsts
+    };
+    // A one-step budget: every attempt fails, so all three are made.
+    let tiny = DampedLeastSquares::default().with_settings(Settings { max_iterations: 1, ..Default::default() });
+    let solver = Restarts::new(tiny).with_restarts(2);
+    let mut rng = kin::core::SplitMix64::new(0);
+    let draws = [panda.random_configuration(&mut rng), panda.random_configuration(&mut rng)];
+    assert_eq!(starts(solver, &seed), vec![seed, panda.limit_centres(), draws[0]]);
+    assert_eq!(starts(solver.with_centres_first(false), &seed), vec![seed, draws[0], draws[1]]);
+    let centres = panda.limit_centres();
+    assert_eq!(starts(solver, &centres), vec![centres, draws[0], draws[1]]);
+}
+
 #[test]
 fn f32_chains_solve_too() {
     let arm = robots::excavator::<f32>();

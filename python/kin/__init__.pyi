@@ -68,7 +68,7 @@ class IkResult:
         """Iterations of all attempts together (0 when the target is beyond the robot's reach)."""
     @property
     def restarts(self) -> int:
-        """Random restarts used (0: the first attempt, from ``q0``, decided)."""
+        """Restarts used (0: the first attempt, from ``q0``, decided)."""
     def __bool__(self) -> bool: ...
 
 @final
@@ -201,8 +201,9 @@ class Robot:
         ``q0``: the first attempt's start, shape ``(dof,)``; ``limit_centres()`` when omitted.
         ``solver``: ``"dls"`` (damped least squares, adaptive damping), ``"pinv"`` (pseudo-inverse)
         or ``"transpose"`` (Jacobian transpose; needs far more than 100 iterations). ``restarts``:
-        further attempts from random configurations within the limits, drawn from a generator
-        started at ``seed`` (so a call is deterministic). ``max_iterations`` is per attempt. The
+        further attempts, the first from the middle of the joint ranges (unless ``q0`` is there),
+        the others from random configurations within the limits, drawn from a generator started at
+        ``seed`` (so a call is deterministic). ``max_iterations`` is per attempt. The
         answer is within the joint limits.
 
         Not converging, and a target beyond the robot's reach, give ``success == False`` with the

@@ -66,7 +66,7 @@ impl IkResult {
         self.iterations
     }
 
-    /// The random restarts used (0: the first attempt, from `q0`, decided).
+    /// The restarts used (0: the first attempt, from `q0`, decided).
     #[getter]
     fn restarts(&self) -> usize {
         self.restarts

@@ -395,8 +395,9 @@ impl Robot {
     /// Inverse kinematics for a tool pose `(4, 4)` or a tool position `(3,)` (orientation free).
     ///
     /// `q0`: the first attempt's start, shape `(dof,)` (default: `limit_centres()`). `solver`:
-    /// `"dls"`, `"pinv"` or `"transpose"`. `restarts`: further attempts from random configurations
-    /// within the limits, drawn from a generator started at `seed` (so a call is deterministic).
+    /// `"dls"`, `"pinv"` or `"transpose"`. `restarts`: further attempts, the first from the middle of
+    /// the joint ranges (unless `q0` is there), the others from random configurations within the
+    /// limits, drawn from a generator started at `seed` (so a call is deterministic).
     /// `max_iterations` is per attempt. Returns an `IkResult` (`q`, `success`, `position_error`,
     /// `orientation_error`, `iterations`, `restarts`, `pose`); not converging is
     /// `success == False`, never an exception. Raises `IkInputError` for bad input.

@@ -120,7 +120,8 @@ pub struct IkArgs {
     /// Print every closed-form solution (with --solver analytic) instead of the nearest one.
     #[arg(long)]
     pub all: bool,
-    /// Attempts from random configurations after the first, if it does not converge.
+    /// Attempts after the first, if it does not converge: from the middle of the joint ranges, then
+    /// from random configurations.
     #[arg(long, value_name = "K", default_value_t = 100)]
     pub restarts: usize,
 }
