@@ -1,60 +1,16 @@
 //! The hot paths never touch the heap: a counting global allocator sees zero allocations in `fk`,
 //! `link_frames`, `jacobian`, `fk_and_jacobian` and in full solves without a trace, for every solver
-//! and for `Restarts`.
-//!
-//! A `#[global_allocator]` needs `unsafe impl GlobalAlloc`. The workspace forbids unsafe code, and
-//! `forbid` cannot be lifted inside a crate, so kin-bench sets its lints itself with
-//! `unsafe_code = "deny"` and this one test file allows it. The allocator only counts and forwards to
-//! the system allocator.
+//! and for `Restarts`, and in the run-time-sized chain's methods and solves. The allocator is
+//! `counting/mod.rs`.
 
-#![allow(unsafe_code)]
+mod counting;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use counting::allocations;
 use kin_core::{Chain, DynChain};
 use kin_ik::{
     DampedLeastSquares, IkSolver, JacobianTranspose, PseudoInverse, Restarts, SolverConfig, SolverKind, Target,
 };
 use nalgebra::{Point3, SVector};
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread (each test thread counts its own).
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: every call is forwarded unchanged to `System`, which upholds the `GlobalAlloc` contract;
-// the counter is a const-initialised thread-local `Cell`, whose access never allocates.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        // SAFETY: forwarded with the caller's layout.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        // SAFETY: forwarded unchanged.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// The number of allocations `f` makes on this thread.
-fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = ALLOCATIONS.with(Cell::get);
-    let r = std::hint::black_box(f());
-    (ALLOCATIONS.with(Cell::get) - before, r)
-}
 
 fn kinematics<const N: usize>(name: &str, chain: &Chain<f64, N>) {
     for q in kin_bench::configurations(chain, 8) {

@@ -1,59 +1,16 @@
 //! kin-analytic never touches the heap while solving: a counting global allocator sees zero
 //! allocations in `solve_all`, `solve_position_all` and `IkSolver::solve` on every family, through
 //! the locked-joint search (the Panda's joint 7, an unreachable target searched to the end), the
-//! polish of a nearly special chain and the check near a double root.
-//!
-//! A `#[global_allocator]` needs `unsafe impl GlobalAlloc`; as in tests/allocations.rs, kin-bench
-//! sets its lints itself with `unsafe_code = "deny"` and this one test file allows it. The allocator
-//! only counts and forwards to the system allocator.
+//! polish of a nearly special chain and the check near a double root. The allocator is
+//! `counting/mod.rs`.
 
-#![allow(unsafe_code)]
+mod counting;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use counting::allocations;
 use kin_analytic::Analytic;
 use kin_core::{Chain, Joint};
 use kin_ik::{IkSolver, Target};
 use nalgebra::{Isometry3, Point3, SVector, Translation3};
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread (each test thread counts its own).
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: every call is forwarded unchanged to `System`, which upholds the `GlobalAlloc` contract;
-// the counter is a const-initialised thread-local `Cell`, whose access never allocates.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        // SAFETY: forwarded with the caller's layout.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        // SAFETY: forwarded unchanged.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// The number of allocations `f` makes on this thread.
-fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = ALLOCATIONS.with(Cell::get);
-    let r = std::hint::black_box(f());
-    (ALLOCATIONS.with(Cell::get) - before, r)
-}
 
 /// `solve_all` from the configuration itself and from an unrelated seed, and `IkSolver::solve` from
 /// the unrelated seed; returns the number of solutions found.

@@ -1,54 +1,14 @@
-//! The batch functions never touch the heap: a counting global allocator (the same as in
-//! `allocations.rs`; a test binary has one global allocator, so the file carries its own copy) sees
+//! The batch functions never touch the heap: the counting global allocator of
+//! `counting/mod.rs` sees
 //! zero allocations in `fk_batch`, `jacobian_batch` and `fk_and_jacobian_batch`, f64 and f32, for
 //! lengths with and without a partial last chunk, including the first call (the run-time CPU
 //! dispatch).
 
-#![allow(unsafe_code)]
+mod counting;
 
-use std::alloc::{GlobalAlloc, Layout, System};
-use std::cell::Cell;
-
+use counting::allocations;
 use kin_core::Chain;
 use nalgebra::{IsometryMatrix3, RealField, SMatrix};
-
-struct Counting;
-
-thread_local! {
-    /// Allocations made by this thread (each test thread counts its own).
-    static ALLOCATIONS: Cell<usize> = const { Cell::new(0) };
-}
-
-// SAFETY: every call is forwarded unchanged to `System`, which upholds the `GlobalAlloc` contract;
-// the counter is a const-initialised thread-local `Cell`, whose access never allocates.
-unsafe impl GlobalAlloc for Counting {
-    unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        // SAFETY: forwarded with the caller's layout.
-        unsafe { System.alloc(layout) }
-    }
-
-    unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
-        // SAFETY: `ptr` came from `System.alloc` with this layout.
-        unsafe { System.dealloc(ptr, layout) }
-    }
-
-    unsafe fn realloc(&self, ptr: *mut u8, layout: Layout, new_size: usize) -> *mut u8 {
-        let _ = ALLOCATIONS.try_with(|n| n.set(n.get() + 1));
-        // SAFETY: forwarded unchanged.
-        unsafe { System.realloc(ptr, layout, new_size) }
-    }
-}
-
-#[global_allocator]
-static GLOBAL: Counting = Counting;
-
-/// The number of allocations `f` makes on this thread.
-fn allocations<R>(f: impl FnOnce() -> R) -> (usize, R) {
-    let before = ALLOCATIONS.with(Cell::get);
-    let r = std::hint::black_box(f());
-    (ALLOCATIONS.with(Cell::get) - before, r)
-}
 
 fn batch<T: RealField + Copy, const N: usize>(name: &str, chain: &Chain<T, N>) {
     for len in [0, 1, 7, 17, 100] {
