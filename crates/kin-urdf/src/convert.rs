@@ -132,10 +132,15 @@ impl Frame {
         Frame { x: Vector3::x(), z: Vector3::z(), o: Vector3::zeros() }
     }
 
+    /// The frame as an isometry. Its axes are orthonormal only to a few `eps`, and nalgebra's
+    /// matrix-to-quaternion conversion keeps that drift in the quaternion's length, so the quaternion
+    /// is renormalised (as kin-core does for its FK): a base or tool then reads back from a robot file
+    /// exactly.
     fn isometry(&self) -> Isometry3<f64> {
         let y = self.z.cross(&self.x);
         let rot = Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[self.x, y, self.z]));
-        Isometry3::from_parts(Translation3::from(self.o), UnitQuaternion::from_rotation_matrix(&rot))
+        let q = UnitQuaternion::from_rotation_matrix(&rot);
+        Isometry3::from_parts(Translation3::from(self.o), UnitQuaternion::new_normalize(q.into_inner()))
     }
 }
 
