@@ -1,17 +1,18 @@
 //! Synthetic calibration campaigns: a "true" arm made by perturbing a nominal table, configurations
 //! within the limits, and noisy measurements of the true arm. For tests, examples and benchmarks.
 //!
-//! Random numbers come from a seeded SplitMix64 (Steele, Lea and Flood 2014) with Box–Muller normals,
-//! so a seed gives the same campaign on every platform and version.
+//! Random numbers come from kin-core's seeded [`SplitMix64`] with Box–Muller normals, so a seed gives
+//! the same campaign on every platform and version.
 
 use core::f64::consts::PI;
 
-use kin_core::{Chain, Joint, JointKind, Limits};
+use kin_core::{Chain, Joint, JointKind, SplitMix64};
 use nalgebra::{Isometry3, Point3, SVector, Translation3, UnitQuaternion, Vector3};
 
 use crate::Measurement;
 
-/// A small seeded random generator (SplitMix64).
+/// A seeded random generator for campaigns: kin-core's [`SplitMix64`] with the draws a campaign needs
+/// (symmetric intervals, normals, directions).
 ///
 /// ```
 /// let mut a = kin_calib::synthetic::Rng::new(7);
@@ -21,25 +22,17 @@ use crate::Measurement;
 /// assert!((0.0..1.0).contains(&x));
 /// ```
 #[derive(Debug, Clone)]
-pub struct Rng(u64);
+pub struct Rng(SplitMix64);
 
 impl Rng {
     /// A generator from a seed.
     pub fn new(seed: u64) -> Self {
-        Rng(seed)
-    }
-
-    fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
+        Rng(SplitMix64::new(seed))
     }
 
     /// Uniform in `[0, 1)`.
     pub fn uniform(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+        self.0.next_f64()
     }
 
     /// Uniform in `[-half, half)`.
@@ -140,22 +133,12 @@ pub fn perturb<const N: usize>(nominal: &Chain<f64, N>, p: &Perturbation, seed: 
     }
 }
 
-/// `count` configurations drawn uniformly within the chain's limits (continuous revolute joints in
-/// `[-pi, pi)`, unbounded prismatic ones in `[-1, 1)` m).
+/// `count` configurations drawn by [`Chain::random_configuration`] (uniform within the limits,
+/// continuous revolute joints in `[-pi, pi)`, unbounded prismatic ones in `[-1, 1)` m) from a
+/// [`SplitMix64`] seeded with `seed`.
 pub fn configurations<const N: usize>(chain: &Chain<f64, N>, count: usize, seed: u64) -> Vec<SVector<f64, N>> {
-    let mut rng = Rng::new(seed);
-    (0..count)
-        .map(|_| {
-            SVector::from_fn(|i, _| {
-                let j = &chain.joints()[i];
-                match (j.limits(), j.kind()) {
-                    (Limits::Bounded { lower, upper }, _) => lower + (upper - lower) * rng.uniform(),
-                    (Limits::Continuous, JointKind::Revolute) => rng.symmetric(PI),
-                    (Limits::Continuous, JointKind::Prismatic) => rng.symmetric(1.0),
-                }
-            })
-        })
-        .collect()
+    let mut rng = SplitMix64::new(seed);
+    (0..count).map(|_| chain.random_configuration(&mut rng)).collect()
 }
 
 /// Position measurements of `truth` at `configurations`, each axis with Gaussian noise of standard
