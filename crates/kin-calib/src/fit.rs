@@ -300,6 +300,19 @@ struct Fitted {
     residuals: DVector<f64>,
 }
 
+/// Scales measurement `k`'s `block` rows of the residuals `r` and the Jacobian `j` by `sqrt(w[k])`:
+/// the iteratively reweighted least-squares weights (Huber's loss; all 1 for squared loss).
+fn weigh(block: usize, w: &[f64], r: &mut DVector<f64>, j: &mut DMatrix<f64>) {
+    for (k, wk) in w.iter().enumerate() {
+        let s = wk.sqrt();
+        for i in 0..block {
+            let row = block * k + i;
+            r[row] *= s;
+            j.row_mut(row).scale_mut(s);
+        }
+    }
+}
+
 /// Levenberg–Marquardt in scaled variables (Moré 1978: columns scaled by their largest norm so far),
 /// with each damped step taken from one SVD of the scaled Jacobian per iteration and the damping
 /// updated by Nielsen's rule (Madsen, Nielsen and Tingleff, *Methods for non-linear least squares
@@ -329,16 +342,8 @@ fn levenberg_marquardt<const N: usize>(
     'outer: while iterations < max_iterations && n > 0 {
         iterations += 1;
         problem.jacobian(&x, free, &mut j);
-        let mut jw = j.clone();
-        let mut rw = r.clone();
-        for (k, wk) in w.iter().enumerate() {
-            let s = wk.sqrt();
-            for i in 0..problem.block {
-                let row = problem.block * k + i;
-                rw[row] *= s;
-                jw.row_mut(row).scale_mut(s);
-            }
-        }
+        let (mut jw, mut rw) = (j.clone(), r.clone());
+        weigh(problem.block, &w, &mut rw, &mut jw);
         for (c, col) in jw.column_iter().enumerate() {
             scale[c] = scale[c].max(col.norm());
         }
@@ -394,14 +399,7 @@ fn levenberg_marquardt<const N: usize>(
     // The weighted Jacobian at the solution, for standard errors and the condition number.
     problem.jacobian(&x, free, &mut j);
     let mut rw = r.clone();
-    for (k, wk) in w.iter().enumerate() {
-        let s = wk.sqrt();
-        for i in 0..problem.block {
-            let row = problem.block * k + i;
-            rw[row] *= s;
-            j.row_mut(row).scale_mut(s);
-        }
-    }
+    weigh(problem.block, &w, &mut rw, &mut j);
     Fitted { values: x, iterations, jacobian: j, residuals: rw }
 }
 

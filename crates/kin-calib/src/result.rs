@@ -110,22 +110,29 @@ pub struct Residuals {
 /// The errors of `chain`'s forward kinematics against `measurements`: position error lengths, and
 /// orientation angles for measurements with an orientation. Non-finite values give NaN statistics.
 pub fn residuals<const N: usize>(chain: &Chain<f64, N>, measurements: &[Measurement<N>]) -> Residuals {
-    let (mut s2, mut max, mut o2, mut omax, mut poses) = (0.0, 0.0f64, 0.0, 0.0f64, 0usize);
-    for m in measurements {
+    statistics(measurements.iter().map(|m| {
         let pose = chain.fk(&m.q);
-        let e = (pose.translation.vector - m.position.coords).norm();
+        ((pose.translation.vector - m.position.coords).norm(), m.orientation.map(|r| pose.rotation.angle_to(&r)))
+    }))
+}
+
+/// The statistics of `(position error, orientation error if measured)` pairs; a NaN error gives NaN
+/// statistics.
+fn statistics(errors: impl Iterator<Item = (f64, Option<f64>)>) -> Residuals {
+    let (mut count, mut s2, mut max, mut o2, mut omax, mut poses) = (0usize, 0.0, 0.0f64, 0.0, 0.0f64, 0usize);
+    for (e, angle) in errors {
+        count += 1;
         s2 += e * e;
         max = if e.is_nan() { f64::NAN } else { max.max(e) };
-        if let Some(r) = m.orientation {
-            let a = pose.rotation.angle_to(&r);
+        if let Some(a) = angle {
             o2 += a * a;
-            omax = omax.max(a);
+            omax = if a.is_nan() { f64::NAN } else { omax.max(a) };
             poses += 1;
         }
     }
-    let n = measurements.len().max(1) as f64;
+    let n = count.max(1) as f64;
     Residuals {
-        count: measurements.len(),
+        count,
         rms: (s2 / n).sqrt(),
         max,
         orientation_rms: (poses > 0).then(|| (o2 / poses as f64).sqrt()),
@@ -363,27 +370,10 @@ fn model_residuals<const N: usize>(
     values: &[f64],
     measurements: &[Measurement<N>],
 ) -> Residuals {
-    let (mut s2, mut max, mut o2, mut omax, mut poses) = (0.0, 0.0f64, 0.0, 0.0f64, 0usize);
-    for m in measurements {
+    statistics(measurements.iter().map(|m| {
         let (r, t) = crate::model::tool_pose(nominal, values, &m.q);
-        let e = (t - m.position.coords).norm();
-        s2 += e * e;
-        max = max.max(e);
-        if let Some(q) = m.orientation {
-            let a = iso(&r, &t).rotation.angle_to(&q);
-            o2 += a * a;
-            omax = omax.max(a);
-            poses += 1;
-        }
-    }
-    let n = measurements.len().max(1) as f64;
-    Residuals {
-        count: measurements.len(),
-        rms: (s2 / n).sqrt(),
-        max,
-        orientation_rms: (poses > 0).then(|| (o2 / poses as f64).sqrt()),
-        orientation_max: (poses > 0).then_some(omax),
-    }
+        ((t - m.position.coords).norm(), m.orientation.map(|q| iso(&r, &t).rotation.angle_to(&q)))
+    }))
 }
 
 fn origin(out: &mut String, xyz: &Vector3<f64>, rpy: (f64, f64, f64)) {
