@@ -65,7 +65,8 @@ pub(crate) fn atan2<T: RealField + Copy>(y: T, x: T) -> T {
     if x < T::zero() {
         t = (c::<T>(PI.0) - t) + c(PI.1);
     }
-    if y < T::zero() { -t } else { t }
+    // t >= 0 here: the sign of y, without a branch (y's sign is a coin toss to a predictor).
+    t.copysign(y)
 }
 
 #[cfg(test)]

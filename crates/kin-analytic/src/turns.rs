@@ -15,25 +15,26 @@ pub(crate) struct Window<T> {
     bounded: bool,
 }
 
-/// `d` moved by whole turns into `[-pi, pi]`.
+/// `x` rounded to a whole number, for `|x| < 2^51` (f64; `2^22` for f32): adding and subtracting
+/// `1.5 / eps` leaves the whole part, rounded to nearest, without a branch or a library call (the
+/// generic x86-64 target has no rounding instruction).
+#[inline(always)]
+fn whole<T: RealField + Copy>(x: T) -> T {
+    let m = nalgebra::convert::<f64, T>(1.5) / T::default_epsilon();
+    (x + m) - m
+}
+
+/// `d` moved by whole turns into `[-pi, pi]` (to rounding).
+#[inline(always)]
 fn centred<T: RealField + Copy>(d: T) -> T {
-    let (pi, turn) = (T::pi(), T::two_pi());
-    if d.abs() <= pi {
-        return d;
-    }
-    if d.abs() > turn * nalgebra::convert(8.0) {
-        // Far out (a seed many turns away): a division and a rounding. Close in (every closed form's
-        // angle, a seed within the limits), at most a few subtractions.
+    let turn = T::two_pi();
+    if d.abs() > turn * nalgebra::convert(1e5) {
+        // Far out (a seed many turns away): a division and the library's rounding.
         return d - (d / turn).round() * turn;
     }
-    let mut d = d;
-    while d > pi {
-        d -= turn;
-    }
-    while d < -pi {
-        d += turn;
-    }
-    d
+    // Close in (every closed form's angle, a seed within the limits): no branch on the data, whose
+    // turn count a predictor cannot guess.
+    d - whole(d * T::frac_1_pi() * nalgebra::convert(0.5)) * turn
 }
 
 impl<T: RealField + Copy> Window<T> {
@@ -74,23 +75,49 @@ impl<T: RealField + Copy> Window<T> {
         if !x.is_finite() {
             return None;
         }
-        let inside = |v: T| self.holds(v);
         if !self.turns {
-            return if inside(x) { Some(x) } else { None };
+            return if self.holds(x) { Some(x) } else { None };
         }
         let y = seed + centred(x - seed);
-        if !self.bounded {
+        if self.holds(y) {
             return Some(y);
         }
         let turn = T::two_pi();
         let (first, second) = if seed >= y { (y + turn, y - turn) } else { (y - turn, y + turn) };
-        [y, first, second].into_iter().find(|&v| inside(v))
+        if self.holds(first) {
+            Some(first)
+        } else if self.holds(second) {
+            Some(second)
+        } else {
+            None
+        }
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn centred_moves_by_whole_turns_into_half_a_turn() {
+        use core::f64::consts::{PI, TAU};
+        let mut x = 0.37f64;
+        for k in 0..20_000 {
+            // A spread of magnitudes up to 1e7 turns (both branches), and exact odd multiples of pi.
+            x = (x * 3.7 + 0.123).fract();
+            let d = (x - 0.5) * 10f64.powf((k % 8) as f64) * TAU;
+            for d in [d, PI * (2 * (k % 50) + 1) as f64, -d] {
+                let c = centred(d);
+                let turns = (d - c) / TAU;
+                // Within pi, up to the rounding of d - k turn (a few ulps of d).
+                assert!(c.abs() <= PI + 4.0 * f64::EPSILON * d.abs().max(1.0), "{d} -> {c}");
+                assert!((turns - turns.round()).abs() <= 1e-9 * turns.abs().max(1.0), "{d} -> {c}");
+            }
+        }
+        assert_eq!(centred(0.25f32), 0.25);
+        assert!((centred(7.0f32) - (7.0 - core::f32::consts::TAU)).abs() < 1e-6);
+        assert!(centred(f64::NAN).is_nan() && centred(f64::INFINITY).is_nan());
+    }
 
     #[test]
     fn windows_find_equivalents_nearest_the_seed() {
