@@ -13,7 +13,7 @@
 use nalgebra::RealField;
 
 /// `atan(k / 8)` for `k = 0..=8`, correctly rounded.
-const EIGHTHS: [f64; 9] = [
+pub(crate) const EIGHTHS: [f64; 9] = [
     0.0,
     0.12435499454676144,
     0.24497866312686414,
@@ -26,9 +26,9 @@ const EIGHTHS: [f64; 9] = [
 ];
 
 /// `pi / 2` rounded, and what the rounding left out.
-const HALF_PI: (f64, f64) = (core::f64::consts::FRAC_PI_2, 6.123233995736766e-17);
+pub(crate) const HALF_PI: (f64, f64) = (core::f64::consts::FRAC_PI_2, 6.123233995736766e-17);
 /// `pi` rounded, and what the rounding left out.
-const PI: (f64, f64) = (core::f64::consts::PI, 1.2246467991473532e-16);
+pub(crate) const PI: (f64, f64) = (core::f64::consts::PI, 1.2246467991473532e-16);
 
 fn c<T: RealField + Copy>(x: f64) -> T {
     nalgebra::convert(x)
@@ -37,12 +37,32 @@ fn c<T: RealField + Copy>(x: f64) -> T {
 /// The angle of the direction `(x, y)` in `[-pi, pi]`, as `y.atan2(x)`.
 #[inline(always)]
 pub(crate) fn atan2<T: RealField + Copy>(y: T, x: T) -> T {
+    if special(y, x) { library(y, x) } else { general(y, x) }
+}
+
+/// On an axis (signed zeros), infinite or NaN: the directions [`general`] does not handle.
+#[inline(always)]
+pub(crate) fn special<T: RealField + Copy>(y: T, x: T) -> bool {
+    let (ax, ay) = (x.abs(), y.abs());
+    // Selects rather than min and max, which would drop a NaN.
+    let (lo, hi) = if ay > ax { (ax, ay) } else { (ay, ax) };
+    !(lo > T::zero() && hi.is_finite())
+}
+
+/// The C library's `atan2`, for [`special`] directions (out of line: a call in the inlined fast
+/// path would make the compiler keep the caller's values out of the registers a call clobbers).
+#[cold]
+#[inline(never)]
+pub(crate) fn library<T: RealField + Copy>(y: T, x: T) -> T {
+    y.atan2(x)
+}
+
+/// The angle of `(x, y)` when neither is zero and both are finite (anything else gives some
+/// number); no branch.
+#[inline(always)]
+pub(crate) fn general<T: RealField + Copy>(y: T, x: T) -> T {
     let (ax, ay) = (x.abs(), y.abs());
     let (lo, hi) = if ay > ax { (ax, ay) } else { (ay, ax) };
-    if !(lo > T::zero() && hi.is_finite()) {
-        // On an axis (signed zeros), infinite or NaN.
-        return y.atan2(x);
-    }
     // The nearest eighth k / 8 of a = lo / hi, by comparisons (no division on the critical path):
     // the number of odd sixteenths below a.
     let lo16 = lo * c(16.0);

@@ -8,6 +8,8 @@ mod model;
 mod solutions;
 mod subproblems;
 mod turns;
+#[cfg(target_arch = "x86_64")]
+mod wide;
 
 use kin_core::{Chain, Limits};
 use kin_ik::{IkError, IkSolver, Observer, Settings, Solution, Target};

@@ -575,7 +575,18 @@ pub(crate) fn solve6<T: RealField + Copy>(
             let (v6, d1) = (rt * h6, h.dot(&(pa.p56 - o1)));
             let (o43, o32, p4) = (o4 - o3, o3 - o2, pa.p56 - o4);
             let q1s = or_seed(sp4(&(pw - o1), &h1, &h, d1, sl), seed[0], &mut tight);
-            for q1 in q1s.as_slice().iter().filter_map(|r| fit(0, r)) {
+            // f64 on AVX2: the branches side by side (the same arithmetic); else, or for a rare case
+            // there, branch by branch.
+            #[cfg(target_arch = "x86_64")]
+            let wide = if q1s.n > 0 {
+                crate::wide::parallel(pa, &pr.tool_p, &rt, &p, &seed, win, sl, &q1s, out)
+            } else {
+                None
+            };
+            #[cfg(not(target_arch = "x86_64"))]
+            let wide: Option<bool> = None;
+            tight |= wide == Some(true);
+            for q1 in q1s.as_slice().iter().filter(|_| wide.is_none()).filter_map(|r| fit(0, r)) {
                 let q1 = &q1;
                 // g = R_1^T R_t: what joints 2 to 6 turn.
                 let g = |v: &Vector3<T>| rotate(&h1, &q1.neg(), &(rt * v));

@@ -116,7 +116,7 @@ pub(crate) fn rounding_slack<T: RealField + Copy>() -> T {
 }
 
 /// Below this a projected length counts as zero (relative to the lengths involved).
-fn tiny<T: RealField + Copy>() -> T {
+pub(crate) fn tiny<T: RealField + Copy>() -> T {
     T::default_epsilon().sqrt() * c(1e-2)
 }
 
@@ -155,10 +155,10 @@ fn sp1_xy<T: RealField + Copy>(k: &Vector3<T>, u: &Vector3<T>, v: &Vector3<T>) -
 /// The sinusoid `a cos theta + b sin theta = r cos(theta - phi)` of subproblem 4, prepared.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Wave<T> {
-    r: T,
+    pub r: T,
     /// `1 / r` (a multiplication, not a division, per solve; `r` is checked first).
-    inv_r: T,
-    phi: Root<T>,
+    pub inv_r: T,
+    pub phi: Root<T>,
 }
 
 impl<T: RealField + Copy> Wave<T> {
@@ -215,11 +215,11 @@ impl<T: RealField + Copy> Wave<T> {
 /// Subproblem 4 for fixed `h`, `k` and `u`: every `theta` with `h . R(k, theta) u = d`, for any `d`.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Sp4<T> {
-    wave: Wave<T>,
+    pub wave: Wave<T>,
     /// `h . k (k . u)`: the part that does not turn.
-    offset: T,
+    pub offset: T,
     /// `|h| |u|`.
-    scale: T,
+    pub scale: T,
 }
 
 impl<T: RealField + Copy> Sp4<T> {
@@ -247,7 +247,8 @@ pub(crate) fn sp4<T: RealField + Copy>(h: &Vector3<T>, k: &Vector3<T>, u: &Vecto
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Sp3<T> {
     four: Sp4<T>,
-    half: T,
+    /// `(|u|^2 + |w|^2) / 2`.
+    pub half: T,
 }
 
 impl<T: RealField + Copy> Sp3<T> {
@@ -309,7 +310,7 @@ pub(crate) fn note<T: RealField + Copy>(r: Roots<T>, tight: &mut bool) -> Roots<
 }
 
 /// "Near a double root": a cosine within this of ±1 (relative, for a discriminant).
-fn near<T: RealField + Copy>() -> T {
+pub(crate) fn near<T: RealField + Copy>() -> T {
     c(1e-6)
 }
 

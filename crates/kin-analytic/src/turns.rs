@@ -7,12 +7,12 @@ use nalgebra::RealField;
 /// One joint's limits: `lo..=hi`, and whether values are equivalent by whole turns (revolute).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Window<T> {
-    lo: T,
-    hi: T,
+    pub lo: T,
+    pub hi: T,
     /// Revolute: `x` and `x + 2 pi k` are the same joint position.
-    turns: bool,
+    pub turns: bool,
     /// Not [`Limits::Continuous`].
-    bounded: bool,
+    pub bounded: bool,
 }
 
 /// `x` rounded to a whole number, for `|x| < 2^51` (f64; `2^22` for f32): adding and subtracting

@@ -1,0 +1,592 @@
+//! The three-parallel-axes family (the UR arms) for `f64` on AVX2: a pose's branches side by side in
+//! the four lanes of a 256-bit register.
+//!
+//! The closed form is a tree: 2 roots of `q1`, 2 of `q5` under each, 2 of `q3` under each of
+//! those. The scalar solver walks it branch by branch; here the 4 `(q1, q5)` branches are the 4
+//! lanes of one register, and the 8 solutions two registers (`q3`'s two roots), so each division,
+//! square root and arctangent runs once for 4 branches, and no branch of the code depends on a
+//! root. A branch that does not exist (a missing root, a value outside the limits) is a dead lane:
+//! computed like the others, then masked. The arithmetic is the scalar solver's (`model::solve6`),
+//! operation for operation and without fused multiply-adds; rare cases (a continuum, a direction on
+//! an axis of the arctangent, a tiny or huge subproblem-1 direction, a seed many turns away) make
+//! [`parallel`] answer `None`, and the scalar solver takes the pose instead.
+//!
+//! The instruction set is detected at run time (pulp's `V3`: AVX2 and FMA, x86-64-v3); other CPUs,
+//! other targets and other scalar types use the scalar solver.
+
+use core::any::Any;
+
+use nalgebra::{Matrix3, RealField, Vector3};
+use pulp::x86::V3;
+use pulp::{f64x4, m64x4};
+
+use crate::model::{Buf, Parallel};
+use crate::subproblems::{Roots, Sp4, Wave, near, rounding_slack, tiny};
+use crate::turns::Window;
+
+/// The scalar solver's inputs, for `T = f64`: `None` for another `T` or a CPU without AVX2.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn parallel<T: RealField + Copy>(
+    pa: &Parallel<T>,
+    tool_p: &Vector3<T>,
+    rt: &Matrix3<T>,
+    p: &Vector3<T>,
+    seed: &[T; 6],
+    win: &[Window<T>; 6],
+    slack: T,
+    q1s: &Roots<T>,
+    out: &mut Buf<[T; 6], 8>,
+) -> Option<bool> {
+    #[cfg(test)]
+    if tests::SCALAR.with(|s| s.get()) {
+        return None;
+    }
+    let any = |x: &dyn Any| x.downcast_ref::<f64>().copied();
+    let job = Job {
+        simd: V3::try_new()?,
+        pa: (pa as &dyn Any).downcast_ref::<Parallel<f64>>()?,
+        tool_p: (tool_p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
+        rt: (rt as &dyn Any).downcast_ref::<Matrix3<f64>>()?,
+        p: (p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
+        seed: (seed as &dyn Any).downcast_ref::<[f64; 6]>()?,
+        win: (win as &dyn Any).downcast_ref::<[Window<f64>; 6]>()?,
+        slack: any(&slack)?,
+        q1s: (q1s as &dyn Any).downcast_ref::<Roots<f64>>()?,
+        out: (out as &mut dyn Any).downcast_mut::<Buf<[f64; 6], 8>>()?,
+    };
+    let done = job.simd.vectorize(job);
+    #[cfg(test)]
+    tests::USED.with(|u| u.set(u.get() + usize::from(done.is_some())));
+    done
+}
+
+struct Job<'a> {
+    simd: V3,
+    pa: &'a Parallel<f64>,
+    tool_p: &'a Vector3<f64>,
+    rt: &'a Matrix3<f64>,
+    p: &'a Vector3<f64>,
+    seed: &'a [f64; 6],
+    win: &'a [Window<f64>; 6],
+    slack: f64,
+    q1s: &'a Roots<f64>,
+    out: &'a mut Buf<[f64; 6], 8>,
+}
+
+impl pulp::NullaryFnOnce for Job<'_> {
+    type Output = Option<bool>;
+    #[inline(always)]
+    fn call(self) -> Option<bool> {
+        solve(X(self.simd), self)
+    }
+}
+
+/// The instruction set, with short names for its `f64x4` operations.
+#[derive(Clone, Copy)]
+struct X(V3);
+
+type F = f64x4;
+type M = m64x4;
+
+impl X {
+    #[inline(always)]
+    fn k(self, v: f64) -> F {
+        self.0.splat_f64x4(v)
+    }
+    #[inline(always)]
+    fn add(self, a: F, b: F) -> F {
+        self.0.add_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn sub(self, a: F, b: F) -> F {
+        self.0.sub_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn mul(self, a: F, b: F) -> F {
+        self.0.mul_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn div(self, a: F, b: F) -> F {
+        self.0.div_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn sqrt(self, a: F) -> F {
+        self.0.sqrt_f64x4(a)
+    }
+    #[inline(always)]
+    fn abs(self, a: F) -> F {
+        self.0.abs_f64x4(a)
+    }
+    #[inline(always)]
+    fn neg(self, a: F) -> F {
+        self.0.xor_f64x4(a, self.k(-0.0))
+    }
+    #[inline(always)]
+    fn lt(self, a: F, b: F) -> M {
+        self.0.cmp_lt_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn le(self, a: F, b: F) -> M {
+        self.0.cmp_le_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn gt(self, a: F, b: F) -> M {
+        self.0.cmp_gt_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn ge(self, a: F, b: F) -> M {
+        self.0.cmp_ge_f64x4(a, b)
+    }
+    #[inline(always)]
+    fn and(self, a: M, b: M) -> M {
+        self.0.and_m64x4(a, b)
+    }
+    #[inline(always)]
+    fn or(self, a: M, b: M) -> M {
+        self.0.or_m64x4(a, b)
+    }
+    #[inline(always)]
+    fn not(self, a: M) -> M {
+        self.0.not_m64x4(a)
+    }
+    #[inline(always)]
+    fn sel(self, m: M, a: F, b: F) -> F {
+        self.0.select_f64x4(m, a, b)
+    }
+    /// `|a|` with the sign of `s` (`a >= 0`).
+    #[inline(always)]
+    fn with_sign(self, a: F, s: F) -> F {
+        self.0.or_f64x4(a, self.0.and_f64x4(s, self.k(-0.0)))
+    }
+    #[inline(always)]
+    fn finite(self, a: F) -> M {
+        self.lt(self.abs(a), self.k(f64::INFINITY))
+    }
+    #[inline(always)]
+    fn any(self, m: M) -> bool {
+        m.0.is_set() || m.1.is_set() || m.2.is_set() || m.3.is_set()
+    }
+    #[inline(always)]
+    fn mask(self, b: [bool; 4]) -> M {
+        use pulp::m64;
+        m64x4(m64::new(b[0]), m64::new(b[1]), m64::new(b[2]), m64::new(b[3]))
+    }
+}
+
+#[inline(always)]
+fn lanes(v: F) -> [f64; 4] {
+    [v.0, v.1, v.2, v.3]
+}
+
+#[inline(always)]
+fn bits(m: M) -> [bool; 4] {
+    [m.0.is_set(), m.1.is_set(), m.2.is_set(), m.3.is_set()]
+}
+
+/// Vectors in lanes.
+#[derive(Clone, Copy)]
+struct V {
+    x: F,
+    y: F,
+    z: F,
+}
+
+/// Angles in lanes with their cosines and sines.
+#[derive(Clone, Copy)]
+struct R {
+    t: F,
+    c: F,
+    s: F,
+}
+
+impl X {
+    #[inline(always)]
+    fn v(self, v: &Vector3<f64>) -> V {
+        V { x: self.k(v.x), y: self.k(v.y), z: self.k(v.z) }
+    }
+    #[inline(always)]
+    fn vadd(self, a: V, b: V) -> V {
+        V { x: self.add(a.x, b.x), y: self.add(a.y, b.y), z: self.add(a.z, b.z) }
+    }
+    #[inline(always)]
+    fn vsub(self, a: V, b: V) -> V {
+        V { x: self.sub(a.x, b.x), y: self.sub(a.y, b.y), z: self.sub(a.z, b.z) }
+    }
+    #[inline(always)]
+    fn vscale(self, a: V, s: F) -> V {
+        V { x: self.mul(a.x, s), y: self.mul(a.y, s), z: self.mul(a.z, s) }
+    }
+    #[inline(always)]
+    fn dot(self, a: V, b: V) -> F {
+        self.add(self.add(self.mul(a.x, b.x), self.mul(a.y, b.y)), self.mul(a.z, b.z))
+    }
+    #[inline(always)]
+    fn cross(self, a: V, b: V) -> V {
+        V {
+            x: self.sub(self.mul(a.y, b.z), self.mul(a.z, b.y)),
+            y: self.sub(self.mul(a.z, b.x), self.mul(a.x, b.z)),
+            z: self.sub(self.mul(a.x, b.y), self.mul(a.y, b.x)),
+        }
+    }
+    /// `m v` for a fixed matrix.
+    #[inline(always)]
+    fn matvec(self, m: &Matrix3<f64>, v: V) -> V {
+        let row = |r: usize| {
+            self.add(
+                self.add(self.mul(self.k(m[(r, 0)]), v.x), self.mul(self.k(m[(r, 1)]), v.y)),
+                self.mul(self.k(m[(r, 2)]), v.z),
+            )
+        };
+        V { x: row(0), y: row(1), z: row(2) }
+    }
+    /// `m^T v` for a fixed matrix.
+    #[inline(always)]
+    fn tr_matvec(self, m: &Matrix3<f64>, v: V) -> V {
+        self.matvec(&m.transpose(), v)
+    }
+    /// `R(k, a) v` (Rodrigues, as `subproblems::rotate`) about a fixed unit axis.
+    #[inline(always)]
+    fn rotate(self, k: &Vector3<f64>, a: &R, v: V) -> V {
+        let kk = self.v(k);
+        let kv = self.cross(kk, v);
+        let d = self.mul(self.dot(kk, v), self.sub(self.k(1.0), a.c));
+        self.vadd(self.vadd(self.vscale(v, a.c), self.vscale(kv, a.s)), self.vscale(kk, d))
+    }
+    #[inline(always)]
+    fn rneg(self, a: &R) -> R {
+        R { t: self.neg(a.t), c: a.c, s: self.neg(a.s) }
+    }
+
+    /// `atan2(y, x)` (as `arctan::general`); `bad` gains the lanes `general` does not handle.
+    #[inline(always)]
+    fn atan2(self, y: F, x: F, bad: &mut M) -> F {
+        let (ax, ay) = (self.abs(x), self.abs(y));
+        let swap = self.gt(ay, ax);
+        let (lo, hi) = (self.sel(swap, ax, ay), self.sel(swap, ay, ax));
+        *bad = self.or(*bad, self.not(self.and(self.gt(lo, self.k(0.0)), self.finite(hi))));
+        let lo16 = self.mul(lo, self.k(16.0));
+        let (mut ck, mut ek) = (self.k(0.0), self.k(0.0));
+        for j in 0..8 {
+            let m = self.gt(lo16, self.mul(hi, self.k(f64::from(2 * j + 1))));
+            ck = self.sel(m, self.k(f64::from(j + 1) * 0.125), ck);
+            ek = self.sel(m, self.k(crate::arctan::EIGHTHS[j as usize + 1]), ek);
+        }
+        let r = self.div(self.sub(lo, self.mul(ck, hi)), self.add(hi, self.mul(ck, lo)));
+        let z = self.mul(r, r);
+        let z2 = self.mul(z, z);
+        let z4 = self.mul(z2, z2);
+        let p0 = self.sub(self.mul(self.k(1.0 / 5.0), z), self.k(1.0 / 3.0));
+        let p1 = self.sub(self.mul(self.k(1.0 / 9.0), z), self.k(1.0 / 7.0));
+        let p2 = self.sub(self.mul(self.k(1.0 / 13.0), z), self.k(1.0 / 11.0));
+        let series = self.add(self.add(p0, self.mul(z2, p1)), self.mul(z4, p2));
+        let mut t = self.add(ek, self.add(r, self.mul(self.mul(r, z), series)));
+        let (hp, pi) = (crate::arctan::HALF_PI, crate::arctan::PI);
+        t = self.sel(swap, self.add(self.sub(self.k(hp.0), t), self.k(hp.1)), t);
+        t = self.sel(self.lt(x, self.k(0.0)), self.add(self.sub(self.k(pi.0), t), self.k(pi.1)), t);
+        self.with_sign(t, y)
+    }
+
+    /// The angles of `(x, y)` with their cosines and sines (as `Root::of_xy`); `bad` gains the lanes
+    /// that need the scaled or special path.
+    #[inline(always)]
+    fn of_xy(self, x: F, y: F, bad: &mut M) -> R {
+        let t = self.atan2(y, x, bad);
+        let r2 = self.add(self.mul(x, x), self.mul(y, y));
+        *bad = self.or(*bad, self.not(self.and(self.gt(r2, self.k(1e-30)), self.finite(r2))));
+        let inv = self.div(self.k(1.0), self.sqrt(r2));
+        R { t, c: self.mul(x, inv), s: self.mul(y, inv) }
+    }
+
+    /// Subproblem 1's direction (as `subproblems::sp1_xy`); `bad` gains the lanes with a continuum.
+    #[inline(always)]
+    fn sp1_xy(self, k: &Vector3<f64>, u: V, v: V, bad: &mut M) -> (F, F) {
+        let kk = self.v(k);
+        let up = self.vsub(u, self.vscale(kk, self.dot(kk, u)));
+        let vp = self.vsub(v, self.vscale(kk, self.dot(kk, v)));
+        let (nu, nv) = (self.dot(u, u), self.dot(v, v));
+        let scale = self.sel(self.gt(nv, nu), nv, nu);
+        let floor = self.mul(self.k(tiny::<f64>() * tiny::<f64>()), scale);
+        let degenerate = self.or(self.le(self.dot(up, up), floor), self.le(self.dot(vp, vp), floor));
+        *bad = self.or(*bad, degenerate);
+        (self.dot(up, vp), self.dot(kk, self.cross(up, vp)))
+    }
+
+    /// Both roots of a prepared subproblem 4, `sp.solve(d, slack)`, as two sets of lanes
+    /// (`+` and `-`), with the lanes where each exists, and those near a double root (`tight`) and
+    /// steep; `bad` gains lanes with a degenerate sinusoid.
+    #[inline(always)]
+    fn sp4(self, sp: &Sp4<f64>, d: F, slack: f64, bad: &mut M) -> Pair {
+        let (wave, rhs, scale) = (&sp.wave, self.sub(d, self.k(sp.offset)), self.add(self.k(sp.scale), self.abs(d)));
+        self.wave(wave, rhs, scale, slack, bad)
+    }
+
+    /// As `Wave::solve`.
+    #[inline(always)]
+    fn wave(self, w: &Wave<f64>, rhs: F, scale: F, slack: f64, bad: &mut M) -> Pair {
+        let one = self.k(1.0);
+        *bad = self.or(*bad, self.le(self.k(w.r), self.mul(self.k(tiny::<f64>()), scale)));
+        let x = self.mul(rhs, self.k(w.inv_r));
+        let exists = self.and(self.finite(x), self.le(self.abs(x), self.k(1.0 + slack)));
+        let (x, two) = if slack > rounding_slack::<f64>() {
+            // Reflected to the inside (a snapped chain's boundary, as in `Wave::solve`).
+            let x = self.sel(self.gt(x, one), self.sub(self.k(2.0), x), x);
+            (self.sel(self.lt(x, self.k(-1.0)), self.sub(self.k(-2.0), x), x), exists)
+        } else {
+            // On or past the boundary: the one (double) root at phi or phi + pi.
+            let two = self.and(exists, self.lt(self.abs(x), one));
+            let x = self.sel(self.gt(x, one), one, x);
+            (self.sel(self.lt(x, self.k(-1.0)), self.k(-1.0), x), two)
+        };
+        let sw = self.sqrt(self.mul(self.sub(one, x), self.add(one, x)));
+        let wa = self.atan2(sw, x, &mut self.mask([false; 4]));
+        // atan2(0, x) (on the boundary) is a special direction: 0 or pi by the sign of x.
+        let wa = self.sel(
+            self.le(sw, self.k(0.0)),
+            self.sel(self.lt(x, self.k(0.0)), self.k(core::f64::consts::PI), self.k(0.0)),
+            wa,
+        );
+        let phi = &w.phi;
+        let (pc, ps) = (self.mul(self.k(phi.c), x), self.mul(self.k(phi.s), x));
+        let (qc, qs) = (self.mul(self.k(phi.s), sw), self.mul(self.k(phi.c), sw));
+        let off = self.sub(one, self.abs(x));
+        Pair {
+            plus: R { t: self.add(self.k(phi.t), wa), c: self.sub(pc, qc), s: self.add(ps, qs) },
+            minus: R { t: self.sub(self.k(phi.t), wa), c: self.add(pc, qc), s: self.sub(ps, qs) },
+            one: exists,
+            two,
+            tight: self.lt(off, self.k(near::<f64>())),
+            steep: self.lt(off, self.k(1e-2)),
+        }
+    }
+
+    /// `win.nearest(t, seed)` on every lane (as `Window::nearest`): the values and where one exists;
+    /// `bad` gains lanes whose turn count needs the library's rounding.
+    #[inline(always)]
+    fn nearest(self, w: &Window<f64>, t: F, seed: f64, bad: &mut M) -> (F, M) {
+        let fin = self.finite(t);
+        let holds = |v: F| {
+            if w.bounded { self.and(self.ge(v, self.k(w.lo)), self.le(v, self.k(w.hi))) } else { self.ge(v, v) }
+        };
+        if !w.turns {
+            return (t, self.and(fin, holds(t)));
+        }
+        let turn = core::f64::consts::TAU;
+        let d = self.sub(t, self.k(seed));
+        *bad = self.or(*bad, self.and(fin, self.gt(self.abs(d), self.k(turn * 1e5))));
+        // `turns::centred`: d - whole(d / 2pi) 2pi, rounded by adding and subtracting 1.5 / eps.
+        let m = self.k(1.5 / f64::EPSILON);
+        let whole = self.sub(self.add(self.mul(self.mul(d, self.k(core::f64::consts::FRAC_1_PI)), self.k(0.5)), m), m);
+        let y = self.add(self.k(seed), self.sub(d, self.mul(whole, self.k(turn))));
+        let up = self.ge(self.k(seed), y);
+        let first = self.sel(up, self.add(y, self.k(turn)), self.sub(y, self.k(turn)));
+        let second = self.sel(up, self.sub(y, self.k(turn)), self.add(y, self.k(turn)));
+        let (h0, h1, h2) = (holds(y), holds(first), holds(second));
+        let v = self.sel(h0, y, self.sel(h1, first, second));
+        (v, self.and(fin, self.or(h0, self.or(h1, h2))))
+    }
+
+    /// `win.nearest` of roots, keeping their cosines and sines.
+    #[inline(always)]
+    fn fit(self, w: &Window<f64>, r: &R, seed: f64, bad: &mut M) -> (R, M) {
+        let (t, ok) = self.nearest(w, r.t, seed, bad);
+        (R { t, ..*r }, ok)
+    }
+}
+
+/// Both roots of a subproblem 4 in lanes.
+#[derive(Clone, Copy)]
+struct Pair {
+    plus: R,
+    minus: R,
+    /// Lanes with at least one root (then `plus` is it).
+    one: M,
+    /// Lanes with two roots.
+    two: M,
+    tight: M,
+    steep: M,
+}
+
+/// The three-parallel-axes closed form on lanes (see `model::solve6`): `(q1, q5)` branch `2 j + i`
+/// in lane `i + 2 j`, and `q3`'s two roots in two sets of lanes. Writes the solutions and answers
+/// whether a root was near a double root, or `None` (nothing written) for a rare case.
+#[inline(always)]
+fn solve(x: X, job: Job<'_>) -> Option<bool> {
+    let Job { pa, tool_p, rt, p, seed, win, slack: sl, q1s, out, .. } = job;
+    let ax = &pa.ax;
+    let h = ax[1].h;
+    let (o1, o2, o3, o4) = (ax[0].o, ax[1].o, ax[2].o, ax[3].o);
+    let (h1, h3, h5, h6) = (ax[0].h, ax[2].h, ax[4].h, ax[5].h);
+    let pw = rt * (pa.p56 - tool_p) + p;
+    let v6 = rt * h6;
+    let (o43, o32, p4) = (o4 - o3, o3 - o2, pa.p56 - o4);
+    let mut bad = x.mask([false; 4]);
+    let mut tight = q1s.tight;
+
+    // q1's roots in lanes (q1 root i in lanes i and i + 2).
+    let (a, b) = (q1s.v[0], if q1s.n > 1 { q1s.v[1] } else { q1s.v[0] });
+    let q1 = R { t: f64x4(a.t, b.t, a.t, b.t), c: f64x4(a.c, b.c, a.c, b.c), s: f64x4(a.s, b.s, a.s, b.s) };
+    let (q1, ok1) = x.fit(&win[0], &q1, seed[0], &mut bad);
+    let exist1 = x.mask([q1s.n > 0, q1s.n > 1, q1s.n > 0, q1s.n > 1]);
+    let live1 = x.and(ok1, exist1);
+    let nq1 = x.rneg(&q1);
+    // gh = R_t^T R_1 h, p1 = o1 + R_1^T (pw - o1), and q5 from h . R_1^T v6.
+    let gh = x.tr_matvec(rt, x.rotate(&h1, &q1, x.v(&h)));
+    let p1 = x.vadd(x.v(&o1), x.rotate(&h1, &nq1, x.v(&(pw - o1))));
+    let q5s = x.sp4(&pa.q5, x.dot(x.v(&h), x.rotate(&h1, &nq1, x.v(&v6))), sl, &mut bad);
+    // Lanes 0, 1 take q5's first root, lanes 2, 3 its second.
+    let second = x.mask([false, false, true, true]);
+    let q5 = R {
+        t: x.sel(second, q5s.minus.t, q5s.plus.t),
+        c: x.sel(second, q5s.minus.c, q5s.plus.c),
+        s: x.sel(second, q5s.minus.s, q5s.plus.s),
+    };
+    let exist2 = x.and(exist1, x.sel_m(second, q5s.two, q5s.one));
+    let live2 = x.and(live1, exist2);
+    let q6 = {
+        let (cx, cy) = x.sp1_xy(&h6, gh, x.rotate(&h5, &x.rneg(&q5), x.v(&h)), &mut bad);
+        x.of_xy(cx, cy, &mut bad)
+    };
+    let (q6, ok6) = x.fit(&win[5], &q6, seed[5], &mut bad);
+    // As in the scalar solver: q5 again from subproblem 1 where its cosine was steep.
+    let q5 = if x.any(x.and(live2, q5s.steep)) {
+        let (cx, cy) = x.sp1_xy(&h5, x.rotate(&h6, &q6, gh), x.v(&h), &mut bad);
+        let again = x.of_xy(cx, cy, &mut bad);
+        R { t: x.sel(q5s.steep, again.t, q5.t), c: x.sel(q5s.steep, again.c, q5.c), s: x.sel(q5s.steep, again.s, q5.s) }
+    } else {
+        q5
+    };
+    let (q5, ok5) = x.fit(&win[4], &q5, seed[4], &mut bad);
+    let live2 = x.and(live2, x.and(ok5, ok6));
+    // R_234 = g R_6^T R_5^T turns about h by theta = q2 + s3 q3 + s4 q4.
+    let v = x.rotate(&h6, &x.rneg(&q6), x.rotate(&h5, &x.rneg(&q5), x.v(&pa.e)));
+    let r234e = x.rotate(&h1, &nq1, x.matvec(rt, v));
+    let theta = {
+        let (cx, cy) = x.sp1_xy(&h, x.v(&pa.e), r234e, &mut bad);
+        x.of_xy(cx, cy, &mut bad)
+    };
+    let z = x.vsub(x.vsub(p1, x.v(&o2)), x.rotate(&h, &theta, x.v(&p4)));
+    let rho = x.sqrt(x.dot(z, z));
+    let (q3p, q3f) = (pa.q3.four(), pa.q3.half);
+    let q3s = x.sp4(q3p, x.sub(x.k(q3f), x.mul(x.mul(rho, rho), x.k(0.5))), sl, &mut bad);
+    tight |= x.any(x.and(live1, q5s.tight)) || x.any(x.and(live2, q3s.tight));
+
+    // The 8 solutions: q3's two roots, then q2 and q4.
+    let mut sols = [[0.0f64; 6]; 8];
+    let mut live = [false; 8];
+    for (k, (root, exists)) in [(q3s.plus, q3s.one), (q3s.minus, q3s.two)].into_iter().enumerate() {
+        let (q3, ok3) = x.fit(&win[2], &root, seed[2], &mut bad);
+        let y = x.vadd(x.v(&o32), x.rotate(&h3, &q3, x.v(&o43)));
+        let (cx, cy) = x.sp1_xy(&h, y, z, &mut bad);
+        let (q2, ok2) = x.nearest(&win[1], x.atan2(cy, cx, &mut bad), seed[1], &mut bad);
+        let t4 = x.mul(x.k(pa.s4), x.sub(x.sub(theta.t, q2), x.mul(x.k(pa.s3), q3.t)));
+        let (q4, ok4) = x.nearest(&win[3], t4, seed[3], &mut bad);
+        let ok = x.and(x.and(live2, exists), x.and(ok3, x.and(ok2, ok4)));
+        let (v1, v2, v3, v4, v5, v6) = (lanes(q1.t), lanes(q2), lanes(q3.t), lanes(q4), lanes(q5.t), lanes(q6.t));
+        for (l, alive) in bits(ok).into_iter().enumerate() {
+            live[4 * k + l] = alive;
+            sols[4 * k + l] = [v1[l], v2[l], v3[l], v4[l], v5[l], v6[l]];
+        }
+    }
+    // A rare case on a branch that exists (whatever the limits say of it): the scalar solver.
+    if x.any(x.and(bad, exist2)) {
+        return None;
+    }
+    // The scalar solver's order: q1's root i, q5's root j, q3's root k.
+    for i in 0..2 {
+        for j in 0..2 {
+            for k in 0..2 {
+                let m = 4 * k + i + 2 * j;
+                if live[m] {
+                    out.push(sols[m]);
+                }
+            }
+        }
+    }
+    Some(tight)
+}
+
+impl X {
+    #[inline(always)]
+    fn sel_m(self, m: M, a: M, b: M) -> M {
+        self.or(self.and(m, a), self.and(self.not(m), b))
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use core::cell::Cell;
+
+    use nalgebra::SVector;
+    use proptest::prelude::*;
+
+    use crate::Analytic;
+
+    std::thread_local! {
+        /// Set: the scalar solver takes every pose (to compare the lanes with it).
+        pub static SCALAR: Cell<bool> = const { Cell::new(false) };
+        /// How many poses the lanes solved.
+        pub static USED: Cell<usize> = const { Cell::new(0) };
+    }
+
+    /// The scalar solver's answer.
+    fn scalar<const N: usize>(
+        s: &Analytic<f64, N>,
+        pose: &nalgebra::Isometry3<f64>,
+        seed: &SVector<f64, N>,
+    ) -> crate::Solutions<f64, N> {
+        SCALAR.with(|f| f.set(true));
+        let out = s.solve_all(pose, seed);
+        SCALAR.with(|f| f.set(false));
+        out
+    }
+
+    fn same<const N: usize>(a: &crate::Solutions<f64, N>, b: &crate::Solutions<f64, N>) -> Result<(), TestCaseError> {
+        prop_assert_eq!(a.len(), b.len());
+        for (x, y) in a.iter().zip(b.iter()) {
+            prop_assert!((x - y).amax() < 1e-12, "{x} vs {y}");
+        }
+        Ok(())
+    }
+
+    fn config() -> impl Strategy<Value = [f64; 6]> {
+        proptest::array::uniform6(-3.1..3.1f64)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(300))]
+
+        /// The lanes give the scalar solver's solutions, in its order: the UR5 (also from a seed
+        /// unrelated to the pose), a copy with every DH parameter moved by up to 1e-3 (the snapped,
+        /// polished path) and the Z1 from its URDF.
+        #[test]
+        fn lanes_agree_with_the_scalar_solver(q in config(), seed in config(), moved in proptest::array::uniform6(-1e-3..1e-3f64)) {
+            prop_assume!(super::V3::try_new().is_some());
+            let ur5 = kin_robots::ur5::<f64>();
+            let (q, seed) = (SVector::from(q), SVector::from(seed));
+            let s = Analytic::new(&ur5).unwrap();
+            let pose = ur5.fk(&q);
+            let used = USED.with(|u| u.get());
+            same(&s.solve_all(&pose, &q), &scalar(&s, &pose, &q))?;
+            // Not two runs of the scalar solver: the lanes took the pose.
+            prop_assert_eq!(USED.with(|u| u.get()), used + 1);
+            same(&s.solve_all(&pose, &seed), &scalar(&s, &pose, &seed))?;
+            let mut k = 0;
+            let bent = ur5.joints().map(|j| {
+                k += 1;
+                kin_core::Joint::revolute(j.a() + moved[k - 1], j.alpha() + moved[(k + 2) % 6], j.d() + moved[(k + 4) % 6], j.theta())
+                    .with_range(j.limits())
+            });
+            let bent = kin_core::Chain::new(bent).unwrap().with_base(*ur5.base()).with_tool(*ur5.tool());
+            let b = Analytic::new(&bent).unwrap();
+            let pose = bent.fk(&q);
+            same(&b.solve_all(&pose, &q), &scalar(&b, &pose, &q))?;
+            let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/urdf/z1.urdf");
+            let z1: kin_core::Chain<f64, 6> =
+                kin_urdf::load_chain(&std::fs::read_to_string(path).unwrap(), "link00", "gripperStator").unwrap();
+            let z = Analytic::new(&z1).unwrap();
+            let q = z1.clamp_to_limits(&q);
+            let pose = z1.fk(&q);
+            same(&z.solve_all(&pose, &q), &scalar(&z, &pose, &q))?;
+        }
+    }
+}
