@@ -529,39 +529,48 @@ pub(crate) fn solve6<T: RealField + Copy>(
     let fill = |k: usize| Root::of(seed[k]);
     match &pr.family {
         Pose6::Wrist(wr) => {
-            let pw = rt * (wr.w - pr.tool_p) + p;
-            let mut pos = Buf::new([Root::travel(T::zero()); 3]);
-            let position = Position3 { slack: sl, ..wr.position };
-            tight |= solve_position(&position, &wr.w, &pw, [seed[0], seed[1], seed[2]], &win[..3], &mut pos);
-            let [h4, h5, h6] = &wr.h;
-            // What the wrist must turn h6 and e6 into, seen before joint 1.
-            let (v6, ve) = (rt * h6, rt * wr.e6);
-            for q in pos.as_slice() {
-                // R_123^T v, and R_36 = R_123^T R_t.
-                let back = |v: &Vector3<T>| {
-                    position
-                        .ax
-                        .iter()
-                        .zip(q)
-                        .fold(*v, |v, (a, t)| if a.prismatic { v } else { rotate(&a.h, &t.neg(), &v) })
-                };
-                let (t6, te) = (back(&v6), back(&ve));
-                let q5s = or_seed(wr.q5.solve(h4.dot(&t6), sl), seed[4], &mut tight);
-                for q5 in q5s.as_slice() {
-                    let Some(q4) = fit(3, &sp1(h4, &rotate(h5, q5, h6), &t6).unwrap_or_else(|| fill(3))) else {
-                        continue;
+            // f64 on AVX2, axes 2 and 3 parallel: the branches side by side (the same arithmetic);
+            // else, or for a rare case there, branch by branch.
+            #[cfg(target_arch = "x86_64")]
+            let wide = crate::wide::wrist(wr, &pr.tool_p, &rt, &p, &seed, win, sl, out);
+            #[cfg(not(target_arch = "x86_64"))]
+            let wide: Option<bool> = None;
+            tight |= wide == Some(true);
+            if wide.is_none() {
+                let pw = rt * (wr.w - pr.tool_p) + p;
+                let mut pos = Buf::new([Root::travel(T::zero()); 3]);
+                let position = Position3 { slack: sl, ..wr.position };
+                tight |= solve_position(&position, &wr.w, &pw, [seed[0], seed[1], seed[2]], &win[..3], &mut pos);
+                let [h4, h5, h6] = &wr.h;
+                // What the wrist must turn h6 and e6 into, seen before joint 1.
+                let (v6, ve) = (rt * h6, rt * wr.e6);
+                for q in pos.as_slice() {
+                    // R_123^T v, and R_36 = R_123^T R_t.
+                    let back = |v: &Vector3<T>| {
+                        position
+                            .ax
+                            .iter()
+                            .zip(q)
+                            .fold(*v, |v, (a, t)| if a.prismatic { v } else { rotate(&a.h, &t.neg(), &v) })
                     };
-                    let t4 = rotate(h4, &q4.neg(), &t6);
-                    // Subproblem 4's acos resolves q5 only to sqrt(eps) near a double root (q5 near
-                    // 0); with q4 known, subproblem 1 (an atan2 of a cross and a dot product) gets it
-                    // to rounding on the same branch.
-                    let Some(q5) = fit(4, &if q5s.steep { sp1(h5, h6, &t4).unwrap_or(*q5) } else { *q5 }) else {
-                        continue;
-                    };
-                    let q6 =
-                        sp1_angle(h6, &wr.e6, &rotate(h5, &q5.neg(), &rotate(h4, &q4.neg(), &te))).unwrap_or(seed[5]);
-                    if let Some(q6) = win[5].nearest(q6, seed[5]) {
-                        out.push([q[0].t, q[1].t, q[2].t, q4.t, q5.t, q6]);
+                    let (t6, te) = (back(&v6), back(&ve));
+                    let q5s = or_seed(wr.q5.solve(h4.dot(&t6), sl), seed[4], &mut tight);
+                    for q5 in q5s.as_slice() {
+                        let Some(q4) = fit(3, &sp1(h4, &rotate(h5, q5, h6), &t6).unwrap_or_else(|| fill(3))) else {
+                            continue;
+                        };
+                        let t4 = rotate(h4, &q4.neg(), &t6);
+                        // Subproblem 4's acos resolves q5 only to sqrt(eps) near a double root (q5 near
+                        // 0); with q4 known, subproblem 1 (an atan2 of a cross and a dot product) gets it
+                        // to rounding on the same branch.
+                        let Some(q5) = fit(4, &if q5s.steep { sp1(h5, h6, &t4).unwrap_or(*q5) } else { *q5 }) else {
+                            continue;
+                        };
+                        let q6 = sp1_angle(h6, &wr.e6, &rotate(h5, &q5.neg(), &rotate(h4, &q4.neg(), &te)))
+                            .unwrap_or(seed[5]);
+                        if let Some(q6) = win[5].nearest(q6, seed[5]) {
+                            out.push([q[0].t, q[1].t, q[2].t, q4.t, q5.t, q6]);
+                        }
                     }
                 }
             }

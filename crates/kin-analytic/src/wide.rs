@@ -1,11 +1,12 @@
-//! The three-parallel-axes family (the UR arms) for `f64` on AVX2: a pose's branches side by side in
-//! the four lanes of a 256-bit register.
+//! The three-parallel-axes family (the UR arms) and the spherical wrist behind two parallel axes
+//! (Puma 560, OPW arms) for `f64` on AVX2: a pose's branches side by side in the four lanes of a
+//! 256-bit register.
 //!
-//! The closed form is a tree: 2 roots of `q1`, 2 of `q5` under each, 2 of `q3` under each of
-//! those. The scalar solver walks it branch by branch; here the 4 `(q1, q5)` branches are the 4
-//! lanes of one register, and the 8 solutions two registers (`q3`'s two roots), so each division,
-//! square root and arctangent runs once for 4 branches, and no branch of the code depends on a
-//! root. A branch that does not exist (a missing root, a value outside the limits) is a dead lane:
+//! The closed form is a tree of 2 x 2 x 2 branches (three parallel axes: `q1`, then `q5`, then `q3`;
+//! the wrist: `q1`, then `q3`, then `q5`). The scalar solver walks it branch by branch; here the 4
+//! branches of its first two levels are the 4 lanes of one register, and the 8 solutions two
+//! registers (the last level's two roots), so each division, square root and arctangent runs once for
+//! 4 branches, and no branch of the code depends on a root. A branch that does not exist (a missing root, a value outside the limits) is a dead lane:
 //! computed like the others, then masked. The arithmetic is the scalar solver's (`model::solve6`),
 //! operation for operation and without fused multiply-adds; rare cases (a continuum, a direction on
 //! an axis of the arctangent, a tiny or huge subproblem-1 direction, a seed many turns away) make
@@ -20,8 +21,8 @@ use nalgebra::{Matrix3, RealField, Vector3};
 use pulp::x86::V3;
 use pulp::{f64x4, m64x4};
 
-use crate::model::{Buf, Parallel};
-use crate::subproblems::{Roots, Sp4, Wave, near, rounding_slack, tiny};
+use crate::model::{Buf, Parallel, Position3, PositionCase, Wrist};
+use crate::subproblems::{Roots, Sp4, Wave, near, or_seed, rounding_slack, sp4, tiny};
 use crate::turns::Window;
 
 /// The scalar solver's inputs, for `T = f64`: `None` for another `T` or a CPU without AVX2.
@@ -44,14 +45,16 @@ pub(crate) fn parallel<T: RealField + Copy>(
     let any = |x: &dyn Any| x.downcast_ref::<f64>().copied();
     let job = Job {
         simd: V3::try_new()?,
-        pa: (pa as &dyn Any).downcast_ref::<Parallel<f64>>()?,
+        family: Family::Parallel(
+            (pa as &dyn Any).downcast_ref::<Parallel<f64>>()?,
+            (q1s as &dyn Any).downcast_ref::<Roots<f64>>()?,
+        ),
         tool_p: (tool_p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
         rt: (rt as &dyn Any).downcast_ref::<Matrix3<f64>>()?,
         p: (p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
         seed: (seed as &dyn Any).downcast_ref::<[f64; 6]>()?,
         win: (win as &dyn Any).downcast_ref::<[Window<f64>; 6]>()?,
         slack: any(&slack)?,
-        q1s: (q1s as &dyn Any).downcast_ref::<Roots<f64>>()?,
         out: (out as &mut dyn Any).downcast_mut::<Buf<[f64; 6], 8>>()?,
     };
     let done = job.simd.vectorize(job);
@@ -60,16 +63,56 @@ pub(crate) fn parallel<T: RealField + Copy>(
     done
 }
 
+/// The spherical wrist behind axes 2 and 3 parallel (all revolute), as the scalar solver's inputs
+/// for `T = f64`: `None` for another `T` or case, a CPU without AVX2, or a rare case.
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn wrist<T: RealField + Copy>(
+    wr: &Wrist<T>,
+    tool_p: &Vector3<T>,
+    rt: &Matrix3<T>,
+    p: &Vector3<T>,
+    seed: &[T; 6],
+    win: &[Window<T>; 6],
+    slack: T,
+    out: &mut Buf<[T; 6], 8>,
+) -> Option<bool> {
+    #[cfg(test)]
+    if tests::SCALAR.with(|s| s.get()) {
+        return None;
+    }
+    let wr = (wr as &dyn Any).downcast_ref::<Wrist<f64>>()?;
+    let job = Job {
+        simd: V3::try_new()?,
+        tool_p: (tool_p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
+        rt: (rt as &dyn Any).downcast_ref::<Matrix3<f64>>()?,
+        p: (p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
+        seed: (seed as &dyn Any).downcast_ref::<[f64; 6]>()?,
+        win: (win as &dyn Any).downcast_ref::<[Window<f64>; 6]>()?,
+        slack: (&slack as &dyn Any).downcast_ref::<f64>().copied()?,
+        out: (out as &mut dyn Any).downcast_mut::<Buf<[f64; 6], 8>>()?,
+        family: Family::Wrist(wr),
+    };
+    let done = job.simd.vectorize(job);
+    #[cfg(test)]
+    tests::USED.with(|u| u.set(u.get() + usize::from(done.is_some())));
+    done
+}
+
+/// Which family a [`Job`] solves.
+enum Family<'a> {
+    Parallel(&'a Parallel<f64>, &'a Roots<f64>),
+    Wrist(&'a Wrist<f64>),
+}
+
 struct Job<'a> {
     simd: V3,
-    pa: &'a Parallel<f64>,
+    family: Family<'a>,
     tool_p: &'a Vector3<f64>,
     rt: &'a Matrix3<f64>,
     p: &'a Vector3<f64>,
     seed: &'a [f64; 6],
     win: &'a [Window<f64>; 6],
     slack: f64,
-    q1s: &'a Roots<f64>,
     out: &'a mut Buf<[f64; 6], 8>,
 }
 
@@ -77,7 +120,11 @@ impl pulp::NullaryFnOnce for Job<'_> {
     type Output = Option<bool>;
     #[inline(always)]
     fn call(self) -> Option<bool> {
-        solve(X(self.simd), self)
+        let x = X(self.simd);
+        match self.family {
+            Family::Parallel(pa, q1s) => parallel_lanes(x, pa, q1s, self),
+            Family::Wrist(wr) => wrist_lanes(x, wr, self),
+        }
     }
 }
 
@@ -231,13 +278,15 @@ impl X {
     /// `m v` for a fixed matrix.
     #[inline(always)]
     fn matvec(self, m: &Matrix3<f64>, v: V) -> V {
-        let row = |r: usize| {
-            self.add(
-                self.add(self.mul(self.k(m[(r, 0)]), v.x), self.mul(self.k(m[(r, 1)]), v.y)),
-                self.mul(self.k(m[(r, 2)]), v.z),
-            )
-        };
-        V { x: row(0), y: row(1), z: row(2) }
+        V { x: self.row(m, 0, v), y: self.row(m, 1, v), z: self.row(m, 2, v) }
+    }
+    /// Row `r` of `m v`.
+    #[inline(always)]
+    fn row(self, m: &Matrix3<f64>, r: usize, v: V) -> F {
+        self.add(
+            self.add(self.mul(self.k(m[(r, 0)]), v.x), self.mul(self.k(m[(r, 1)]), v.y)),
+            self.mul(self.k(m[(r, 2)]), v.z),
+        )
     }
     /// `m^T v` for a fixed matrix.
     #[inline(always)]
@@ -323,9 +372,17 @@ impl X {
     /// As `Wave::solve`.
     #[inline(always)]
     fn wave(self, w: &Wave<f64>, rhs: F, scale: F, slack: f64, bad: &mut M) -> Pair {
+        let phi = R { t: self.k(w.phi.t), c: self.k(w.phi.c), s: self.k(w.phi.s) };
+        self.wave_l(self.k(w.r), self.k(w.inv_r), &phi, rhs, scale, slack, bad)
+    }
+
+    /// `Wave::solve` for a sinusoid `r cos(theta - phi)` that differs from lane to lane.
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn wave_l(self, r: F, inv_r: F, phi: &R, rhs: F, scale: F, slack: f64, bad: &mut M) -> Pair {
         let one = self.k(1.0);
-        *bad = self.or(*bad, self.le(self.k(w.r), self.mul(self.k(tiny::<f64>()), scale)));
-        let x = self.mul(rhs, self.k(w.inv_r));
+        *bad = self.or(*bad, self.le(r, self.mul(self.k(tiny::<f64>()), scale)));
+        let x = self.mul(rhs, inv_r);
         let exists = self.and(self.finite(x), self.le(self.abs(x), self.k(1.0 + slack)));
         let (x, two) = if slack > rounding_slack::<f64>() {
             // Reflected to the inside (a snapped chain's boundary, as in `Wave::solve`).
@@ -345,13 +402,12 @@ impl X {
             self.sel(self.lt(x, self.k(0.0)), self.k(core::f64::consts::PI), self.k(0.0)),
             wa,
         );
-        let phi = &w.phi;
-        let (pc, ps) = (self.mul(self.k(phi.c), x), self.mul(self.k(phi.s), x));
-        let (qc, qs) = (self.mul(self.k(phi.s), sw), self.mul(self.k(phi.c), sw));
+        let (pc, ps) = (self.mul(phi.c, x), self.mul(phi.s, x));
+        let (qc, qs) = (self.mul(phi.s, sw), self.mul(phi.c, sw));
         let off = self.sub(one, self.abs(x));
         Pair {
-            plus: R { t: self.add(self.k(phi.t), wa), c: self.sub(pc, qc), s: self.add(ps, qs) },
-            minus: R { t: self.sub(self.k(phi.t), wa), c: self.add(pc, qc), s: self.sub(ps, qs) },
+            plus: R { t: self.add(phi.t, wa), c: self.sub(pc, qc), s: self.add(ps, qs) },
+            minus: R { t: self.sub(phi.t, wa), c: self.add(pc, qc), s: self.sub(ps, qs) },
             one: exists,
             two,
             tight: self.lt(off, self.k(near::<f64>())),
@@ -359,16 +415,29 @@ impl X {
         }
     }
 
+    /// Subproblem 4 `h . R(k, theta) u = d` for fixed `h`, `k`, `d` and `u` in lanes (as
+    /// `Sp4::new(h, k, u).solve(d, slack)`).
+    #[inline(always)]
+    fn sp4_l(self, h: &Vector3<f64>, k: &Vector3<f64>, u: V, d: f64, slack: f64, bad: &mut M) -> Pair {
+        let (hh, kk) = (self.v(h), self.v(k));
+        let ku = self.dot(kk, u);
+        let up = self.vsub(u, self.vscale(kk, ku));
+        let scale = self.sqrt(self.mul(self.k(h.norm_squared()), self.dot(u, u)));
+        let (a, b) = (self.dot(hh, up), self.dot(hh, self.cross(kk, u)));
+        let phi = self.of_xy(a, b, bad);
+        let r = self.sqrt(self.add(self.mul(a, a), self.mul(b, b)));
+        let offset = self.mul(self.k(h.dot(k)), ku);
+        let dd = self.k(d);
+        self.wave_l(r, self.div(self.k(1.0), r), &phi, self.sub(dd, offset), self.add(scale, self.abs(dd)), slack, bad)
+    }
+
     /// `win.nearest(t, seed)` on every lane (as `Window::nearest`): the values and where one exists;
     /// `bad` gains lanes whose turn count needs the library's rounding.
     #[inline(always)]
     fn nearest(self, w: &Window<f64>, t: F, seed: f64, bad: &mut M) -> (F, M) {
         let fin = self.finite(t);
-        let holds = |v: F| {
-            if w.bounded { self.and(self.ge(v, self.k(w.lo)), self.le(v, self.k(w.hi))) } else { self.ge(v, v) }
-        };
         if !w.turns {
-            return (t, self.and(fin, holds(t)));
+            return (t, self.and(fin, self.holds(w, t)));
         }
         let turn = core::f64::consts::TAU;
         let d = self.sub(t, self.k(seed));
@@ -380,9 +449,15 @@ impl X {
         let up = self.ge(self.k(seed), y);
         let first = self.sel(up, self.add(y, self.k(turn)), self.sub(y, self.k(turn)));
         let second = self.sel(up, self.sub(y, self.k(turn)), self.add(y, self.k(turn)));
-        let (h0, h1, h2) = (holds(y), holds(first), holds(second));
+        let (h0, h1, h2) = (self.holds(w, y), self.holds(w, first), self.holds(w, second));
         let v = self.sel(h0, y, self.sel(h1, first, second));
         (v, self.and(fin, self.or(h0, self.or(h1, h2))))
+    }
+
+    /// `win.holds(v)` on every lane.
+    #[inline(always)]
+    fn holds(self, w: &Window<f64>, v: F) -> M {
+        if w.bounded { self.and(self.ge(v, self.k(w.lo)), self.le(v, self.k(w.hi))) } else { self.ge(v, v) }
     }
 
     /// `win.nearest` of roots, keeping their cosines and sines.
@@ -410,8 +485,8 @@ struct Pair {
 /// in lane `i + 2 j`, and `q3`'s two roots in two sets of lanes. Writes the solutions and answers
 /// whether a root was near a double root, or `None` (nothing written) for a rare case.
 #[inline(always)]
-fn solve(x: X, job: Job<'_>) -> Option<bool> {
-    let Job { pa, tool_p, rt, p, seed, win, slack: sl, q1s, out, .. } = job;
+fn parallel_lanes(x: X, pa: &Parallel<f64>, q1s: &Roots<f64>, job: Job<'_>) -> Option<bool> {
+    let Job { tool_p, rt, p, seed, win, slack: sl, out, .. } = job;
     let ax = &pa.ax;
     let h = ax[1].h;
     let (o1, o2, o3, o4) = (ax[0].o, ax[1].o, ax[2].o, ax[3].o);
@@ -422,25 +497,16 @@ fn solve(x: X, job: Job<'_>) -> Option<bool> {
     let mut bad = x.mask([false; 4]);
     let mut tight = q1s.tight;
 
-    // q1's roots in lanes (q1 root i in lanes i and i + 2).
-    let (a, b) = (q1s.v[0], if q1s.n > 1 { q1s.v[1] } else { q1s.v[0] });
-    let q1 = R { t: f64x4(a.t, b.t, a.t, b.t), c: f64x4(a.c, b.c, a.c, b.c), s: f64x4(a.s, b.s, a.s, b.s) };
+    let (q1, exist1) = x.first(q1s);
     let (q1, ok1) = x.fit(&win[0], &q1, seed[0], &mut bad);
-    let exist1 = x.mask([q1s.n > 0, q1s.n > 1, q1s.n > 0, q1s.n > 1]);
     let live1 = x.and(ok1, exist1);
     let nq1 = x.rneg(&q1);
     // gh = R_t^T R_1 h, p1 = o1 + R_1^T (pw - o1), and q5 from h . R_1^T v6.
     let gh = x.tr_matvec(rt, x.rotate(&h1, &q1, x.v(&h)));
     let p1 = x.vadd(x.v(&o1), x.rotate(&h1, &nq1, x.v(&(pw - o1))));
     let q5s = x.sp4(&pa.q5, x.dot(x.v(&h), x.rotate(&h1, &nq1, x.v(&v6))), sl, &mut bad);
-    // Lanes 0, 1 take q5's first root, lanes 2, 3 its second.
-    let second = x.mask([false, false, true, true]);
-    let q5 = R {
-        t: x.sel(second, q5s.minus.t, q5s.plus.t),
-        c: x.sel(second, q5s.minus.c, q5s.plus.c),
-        s: x.sel(second, q5s.minus.s, q5s.plus.s),
-    };
-    let exist2 = x.and(exist1, x.sel_m(second, q5s.two, q5s.one));
+    let (q5, exist5) = x.second(&q5s);
+    let exist2 = x.and(exist1, exist5);
     let live2 = x.and(live1, exist2);
     let q6 = {
         let (cx, cy) = x.sp1_xy(&h6, gh, x.rotate(&h5, &x.rneg(&q5), x.v(&h)), &mut bad);
@@ -457,6 +523,9 @@ fn solve(x: X, job: Job<'_>) -> Option<bool> {
     };
     let (q5, ok5) = x.fit(&win[4], &q5, seed[4], &mut bad);
     let live2 = x.and(live2, x.and(ok5, ok6));
+    if !x.any(live2) {
+        return if x.any(x.and(bad, exist2)) { None } else { Some(tight || x.any(x.and(live1, q5s.tight))) };
+    }
     // R_234 = g R_6^T R_5^T turns about h by theta = q2 + s3 q3 + s4 q4.
     let v = x.rotate(&h6, &x.rneg(&q6), x.rotate(&h5, &x.rneg(&q5), x.v(&pa.e)));
     let r234e = x.rotate(&h1, &nq1, x.matvec(rt, v));
@@ -506,6 +575,185 @@ fn solve(x: X, job: Job<'_>) -> Option<bool> {
 }
 
 impl X {
+    /// The first level's (at most 2) roots in lanes: root `i` in lanes `i` and `i + 2`; and the lanes
+    /// where it exists.
+    #[inline(always)]
+    fn first(self, roots: &Roots<f64>) -> (R, M) {
+        let (a, b) = (roots.v[0], if roots.n > 1 { roots.v[1] } else { roots.v[0] });
+        let r = R { t: f64x4(a.t, b.t, a.t, b.t), c: f64x4(a.c, b.c, a.c, b.c), s: f64x4(a.s, b.s, a.s, b.s) };
+        (r, self.mask([roots.n > 0, roots.n > 1, roots.n > 0, roots.n > 1]))
+    }
+
+    /// The second level: lanes 0 and 1 take their pair's first root, lanes 2 and 3 its second; and the
+    /// lanes where it exists.
+    #[inline(always)]
+    fn second(self, pair: &Pair) -> (R, M) {
+        let second = self.mask([false, false, true, true]);
+        let r = R {
+            t: self.sel(second, pair.minus.t, pair.plus.t),
+            c: self.sel(second, pair.minus.c, pair.plus.c),
+            s: self.sel(second, pair.minus.s, pair.plus.s),
+        };
+        (r, self.sel_m(second, pair.two, pair.one))
+    }
+
+    #[inline(always)]
+    fn rsel(self, m: M, a: &R, b: &R) -> R {
+        R { t: self.sel(m, a.t, b.t), c: self.sel(m, a.c, b.c), s: self.sel(m, a.s, b.s) }
+    }
+}
+
+/// The spherical wrist on lanes (see `model::solve6` and the `SecondParallelThird` case of
+/// `model::solve_position`): `(q1, q3)` branch `(i, k)` in lane `i + 2 k`, and `q5`'s two roots in
+/// two sets of lanes. Writes the solutions and answers whether a root was near a double root, or
+/// `None` (nothing written) for a rare case.
+#[inline(always)]
+fn wrist_lanes(x: X, wr: &Wrist<f64>, job: Job<'_>) -> Option<bool> {
+    let Job { tool_p, rt, p, seed, win, slack: sl, out, .. } = job;
+    let [a1, a2, a3] = &wr.position.ax;
+    let pw = rt * (wr.w - tool_p) + p;
+    let mut bad = x.mask([false; 4]);
+    let mut tight = false;
+    let Some(Position { q: [q1, q2, q3], exist: exist2, live: live2 }) =
+        position_lanes(x, &wr.position, &wr.w, &pw, seed, win, sl, &mut bad, &mut tight)?
+    else {
+        return Some(tight);
+    };
+    if !x.any(live2) {
+        // Every position outside the limits (the Panda's narrow joints, often): no wrist to solve.
+        return if x.any(x.and(bad, exist2)) { None } else { Some(tight) };
+    }
+    let (nq1, nq2, nq3) = (x.rneg(&q1), x.rneg(&q2), x.rneg(&q3));
+    // R_123^T v for the wrist's targets (no closure: one LLVM declined to inline would be compiled
+    // without AVX2).
+    let [h4, h5, h6] = &wr.h;
+    let (v6, ve) = (x.v(&(rt * h6)), x.v(&(rt * wr.e6)));
+    let t6 = x.rotate(&a3.h, &nq3, x.rotate(&a2.h, &nq2, x.rotate(&a1.h, &nq1, v6)));
+    let te = x.rotate(&a3.h, &nq3, x.rotate(&a2.h, &nq2, x.rotate(&a1.h, &nq1, ve)));
+    let q5s = x.sp4(&wr.q5, x.dot(x.v(h4), t6), sl, &mut bad);
+    tight |= x.any(x.and(live2, q5s.tight));
+    let mut sols = [[0.0f64; 6]; 8];
+    let mut live = [false; 8];
+    for (j, (q5, exists)) in [(q5s.plus, q5s.one), (q5s.minus, q5s.two)].into_iter().enumerate() {
+        let q4 = {
+            let (cx, cy) = x.sp1_xy(h4, x.rotate(h5, &q5, x.v(h6)), t6, &mut bad);
+            x.of_xy(cx, cy, &mut bad)
+        };
+        let (q4, ok4) = x.fit(&win[3], &q4, seed[3], &mut bad);
+        // As the scalar solver: q5 again from subproblem 1 where its cosine was steep.
+        let q5 = if x.any(x.and(live2, q5s.steep)) {
+            let t4 = x.rotate(h4, &x.rneg(&q4), t6);
+            let (cx, cy) = x.sp1_xy(h5, x.v(h6), t4, &mut bad);
+            x.rsel(q5s.steep, &x.of_xy(cx, cy, &mut bad), &q5)
+        } else {
+            q5
+        };
+        let (q5, ok5) = x.fit(&win[4], &q5, seed[4], &mut bad);
+        let u = x.rotate(h5, &x.rneg(&q5), x.rotate(h4, &x.rneg(&q4), te));
+        let (cx, cy) = x.sp1_xy(h6, x.v(&wr.e6), u, &mut bad);
+        let (q6, ok6) = x.nearest(&win[5], x.atan2(cy, cx, &mut bad), seed[5], &mut bad);
+        let ok = x.and(x.and(live2, exists), x.and(ok4, x.and(ok5, ok6)));
+        let (v1, v2, v3, v4, v5, v6) = (lanes(q1.t), lanes(q2.t), lanes(q3.t), lanes(q4.t), lanes(q5.t), lanes(q6));
+        for (l, alive) in bits(ok).into_iter().enumerate() {
+            live[4 * j + l] = alive;
+            sols[4 * j + l] = [v1[l], v2[l], v3[l], v4[l], v5[l], v6[l]];
+        }
+    }
+    if x.any(x.and(bad, exist2)) {
+        return None;
+    }
+    // The scalar solver's order: the position's branches (lanes 0, 2, 1, 3), then q5's root j.
+    for l in [0, 2, 1, 3] {
+        for j in 0..2 {
+            if live[4 * j + l] {
+                out.push(sols[4 * j + l]);
+            }
+        }
+    }
+    Some(tight)
+}
+
+/// A 3-joint position problem's (at most 4) solutions in lanes, branch `(a, b)` (the first and
+/// second subproblem's roots) in lane `a + 2 b`: the joint values, the lanes where the branch
+/// exists, and where it is also within the limits.
+struct Position {
+    q: [R; 3],
+    exist: M,
+    live: M,
+}
+
+/// `model::solve_position` on lanes, for the cases with two revolute axes meeting or parallel and a
+/// revolute third (the Puma's shoulder, the OPW arms' and the excavator's parallel pair), with `x`'s
+/// subproblem prepared: `Some(None)` when the first subproblem has no root, `None` for another case.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn position_lanes(
+    x: X,
+    pr: &Position3<f64>,
+    w: &Vector3<f64>,
+    p: &Vector3<f64>,
+    seed: &[f64; 6],
+    win: &[Window<f64>; 6],
+    sl: f64,
+    bad: &mut M,
+    tight: &mut bool,
+) -> Option<Option<Position>> {
+    let [a1, a2, a3] = &pr.ax;
+    let (_, sub) = pr.at.filter(|(at, _)| at == w)?;
+    if a1.prismatic || a2.prismatic || a3.prismatic {
+        return None;
+    }
+    match pr.case {
+        PositionCase::SecondParallelThird => {
+            // q1 (scalar: its subproblem depends on the target), then q3, then q2.
+            let h = a2.h;
+            let q1s = or_seed(sp4(&(p - a1.o), &a1.h, &h, h.dot(&(w - a1.o)), sl), seed[0], tight);
+            if q1s.n == 0 {
+                return Some(None);
+            }
+            let (q1, exist1) = x.first(&q1s);
+            let (q1, ok1) = x.fit(&win[0], &q1, seed[0], bad);
+            let live1 = x.and(ok1, exist1);
+            let p1 = x.vadd(x.v(&a1.o), x.rotate(&a1.h, &x.rneg(&q1), x.v(&(p - a1.o))));
+            let d = x.vsub(p1, x.v(&a2.o));
+            let rho = x.sqrt(x.dot(d, d));
+            let q3s = x.sp4(sub.four(), x.sub(x.k(sub.half), x.mul(x.mul(rho, rho), x.k(0.5))), sl, bad);
+            *tight |= x.any(x.and(live1, q3s.tight));
+            let (q3, exist3) = x.second(&q3s);
+            let (q3, ok3) = x.fit(&win[2], &q3, seed[2], bad);
+            let y = x.vadd(x.v(&a3.o), x.rotate(&a3.h, &q3, x.v(&(w - a3.o))));
+            let (cx, cy) = x.sp1_xy(&h, x.vsub(y, x.v(&a2.o)), d, bad);
+            let (q2, ok2) = x.fit(&win[1], &x.of_xy(cx, cy, bad), seed[1], bad);
+            let exist = x.and(exist1, exist3);
+            Some(Some(Position { q: [q1, q2, q3], exist, live: x.and(x.and(live1, exist), x.and(ok2, ok3)) }))
+        }
+        PositionCase::FirstMeetsSecond => {
+            // q3 (scalar: one subproblem of |p - S|), then q2, then q1.
+            let s = a1.o;
+            let ps = p - s;
+            let q3s = or_seed(sub.solve(ps.norm(), sl), seed[2], tight);
+            if q3s.n == 0 {
+                return Some(None);
+            }
+            let (q3, exist1) = x.first(&q3s);
+            let (q3, ok3) = x.fit(&win[2], &q3, seed[2], bad);
+            let live1 = x.and(ok3, exist1);
+            let y = x.vsub(x.vadd(x.v(&a3.o), x.rotate(&a3.h, &q3, x.v(&(w - a3.o)))), x.v(&s));
+            let q2s = x.sp4_l(&a1.h, &a2.h, y, a1.h.dot(&ps), sl, bad);
+            *tight |= x.any(x.and(live1, q2s.tight));
+            let (q2, exist2) = x.second(&q2s);
+            let (q2, ok2) = x.fit(&win[1], &q2, seed[1], bad);
+            let z = x.rotate(&a2.h, &q2, y);
+            let (cx, cy) = x.sp1_xy(&a1.h, z, x.v(&ps), bad);
+            let (q1, ok1) = x.fit(&win[0], &x.of_xy(cx, cy, bad), seed[0], bad);
+            let exist = x.and(exist1, exist2);
+            Some(Some(Position { q: [q1, q2, q3], exist, live: x.and(x.and(live1, exist), x.and(ok1, ok2)) }))
+        }
+        _ => None,
+    }
+}
+
+impl X {
     #[inline(always)]
     fn sel_m(self, m: M, a: M, b: M) -> M {
         self.or(self.and(m, a), self.and(self.not(m), b))
@@ -540,53 +788,83 @@ pub(crate) mod tests {
         out
     }
 
-    fn same<const N: usize>(a: &crate::Solutions<f64, N>, b: &crate::Solutions<f64, N>) -> Result<(), TestCaseError> {
-        prop_assert_eq!(a.len(), b.len());
-        for (x, y) in a.iter().zip(b.iter()) {
+    fn config() -> impl Strategy<Value = [f64; 6]> {
+        proptest::array::uniform6(-3.1..3.1f64)
+    }
+
+    /// `chain` with every a, alpha and d moved by `moved`.
+    fn bent<const N: usize>(chain: &kin_core::Chain<f64, N>, moved: &[f64; 6]) -> kin_core::Chain<f64, N> {
+        let mut k = 0;
+        let joints = chain.joints().map(|j| {
+            k += 1;
+            let (a, alpha, d) = (j.a() + moved[k % 6], j.alpha() + moved[(k + 2) % 6], j.d() + moved[(k + 4) % 6]);
+            kin_core::Joint::revolute(a, alpha, d, j.theta()).with_range(j.limits())
+        });
+        kin_core::Chain::new(joints).unwrap().with_base(*chain.base()).with_tool(*chain.tool())
+    }
+
+    /// `solve_all` of the pose at `q` from `seed` equals the scalar solver's.
+    fn agree<const N: usize>(
+        chain: &kin_core::Chain<f64, N>,
+        q: &SVector<f64, N>,
+        seed: &SVector<f64, N>,
+    ) -> Result<(), TestCaseError> {
+        let s = Analytic::new(chain).unwrap();
+        let q = chain.clamp_to_limits(q);
+        let pose = chain.fk(&q);
+        let fast = s.solve_all(&pose, seed);
+        let slow = scalar(&s, &pose, seed);
+        prop_assert_eq!(fast.len(), slow.len());
+        for (x, y) in fast.iter().zip(slow.iter()) {
             prop_assert!((x - y).amax() < 1e-12, "{x} vs {y}");
         }
         Ok(())
     }
 
-    fn config() -> impl Strategy<Value = [f64; 6]> {
-        proptest::array::uniform6(-3.1..3.1f64)
-    }
-
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(300))]
 
-        /// The lanes give the scalar solver's solutions, in its order: the UR5 (also from a seed
-        /// unrelated to the pose), a copy with every DH parameter moved by up to 1e-3 (the snapped,
-        /// polished path) and the Z1 from its URDF.
+        /// The lanes give the scalar solver's solutions, in its order: the UR5 and the Puma 560 (also
+        /// from a seed unrelated to the pose, and as copies with every DH parameter moved by up to
+        /// 1e-3: the snapped, polished path), the Z1 from its URDF and the Panda (joint 7 locked, the
+        /// reversed chain).
         #[test]
         fn lanes_agree_with_the_scalar_solver(q in config(), seed in config(), moved in proptest::array::uniform6(-1e-3..1e-3f64)) {
             prop_assume!(super::V3::try_new().is_some());
-            let ur5 = kin_robots::ur5::<f64>();
             let (q, seed) = (SVector::from(q), SVector::from(seed));
-            let s = Analytic::new(&ur5).unwrap();
-            let pose = ur5.fk(&q);
-            let used = USED.with(|u| u.get());
-            same(&s.solve_all(&pose, &q), &scalar(&s, &pose, &q))?;
-            // Not two runs of the scalar solver: the lanes took the pose.
-            prop_assert_eq!(USED.with(|u| u.get()), used + 1);
-            same(&s.solve_all(&pose, &seed), &scalar(&s, &pose, &seed))?;
-            let mut k = 0;
-            let bent = ur5.joints().map(|j| {
-                k += 1;
-                kin_core::Joint::revolute(j.a() + moved[k - 1], j.alpha() + moved[(k + 2) % 6], j.d() + moved[(k + 4) % 6], j.theta())
-                    .with_range(j.limits())
-            });
-            let bent = kin_core::Chain::new(bent).unwrap().with_base(*ur5.base()).with_tool(*ur5.tool());
-            let b = Analytic::new(&bent).unwrap();
-            let pose = bent.fk(&q);
-            same(&b.solve_all(&pose, &q), &scalar(&b, &pose, &q))?;
+            for arm in [kin_robots::ur5::<f64>(), kin_robots::puma560::<f64>()] {
+                agree(&arm, &q, &q)?;
+                agree(&arm, &q, &seed)?;
+                agree(&bent(&arm, &moved), &q, &q)?;
+            }
             let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/urdf/z1.urdf");
             let z1: kin_core::Chain<f64, 6> =
                 kin_urdf::load_chain(&std::fs::read_to_string(path).unwrap(), "link00", "gripperStator").unwrap();
-            let z = Analytic::new(&z1).unwrap();
-            let q = z1.clamp_to_limits(&q);
-            let pose = z1.fk(&q);
-            same(&z.solve_all(&pose, &q), &scalar(&z, &pose, &q))?;
+            agree(&z1, &q, &q)?;
+            let panda = kin_robots::panda::<f64>();
+            let q7 = SVector::<f64, 7>::from_fn(|i, _| if i < 6 { q[i] } else { seed[0] });
+            agree(&panda, &q7, &q7)?;
+        }
+    }
+
+    /// The comparison above is not two runs of the scalar solver: the lanes take (nearly) every
+    /// pose of the UR5 and the Puma 560 from random configurations (the scalar solver only the
+    /// rare ones: a continuum at a singular configuration and the like).
+    #[test]
+    fn the_lanes_take_the_poses() {
+        if super::V3::try_new().is_none() {
+            return;
+        }
+        let mut rng = kin_core::SplitMix64::new(7);
+        for arm in [kin_robots::ur5::<f64>(), kin_robots::puma560::<f64>()] {
+            let s = Analytic::new(&arm).unwrap();
+            let before = USED.with(|u| u.get());
+            for _ in 0..100 {
+                let q = arm.random_configuration(&mut rng);
+                assert!(!s.solve_all(&arm.fk(&q), &q).is_empty());
+            }
+            let used = USED.with(|u| u.get()) - before;
+            assert!(used >= 98, "{used} of 100");
         }
     }
 }
