@@ -410,8 +410,9 @@ impl X {
             minus: R { t: self.sub(phi.t, wa), c: self.add(pc, qc), s: self.sub(ps, qs) },
             one: exists,
             two,
-            tight: self.lt(off, self.k(near::<f64>())),
-            steep: self.lt(off, self.k(1e-2)),
+            // Only where a root exists (a lane without one has its cosine clamped onto the boundary).
+            tight: self.and(exists, self.lt(off, self.k(near::<f64>()))),
+            steep: self.and(exists, self.lt(off, self.k(1e-2))),
         }
     }
 
