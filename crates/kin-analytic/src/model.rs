@@ -273,6 +273,14 @@ pub(crate) fn solve_position<T: RealField + Copy>(
     let sl = pr.slack;
     let mut tight = false;
     let sub = pr.sub(x);
+    // f64 on AVX2, all revolute with the first two or last two axes meeting or parallel: the
+    // branches side by side (the same arithmetic); else, or for a rare case there, branch by branch.
+    #[cfg(target_arch = "x86_64")]
+    if let Some(sub) = &sub
+        && let Some(t) = crate::wide::position(pr, sub, x, p, &seed, win, out)
+    {
+        return t;
+    }
     let fit = |k: usize, r: &Root<T>| win[k].nearest(r.t, seed[k]).map(|t| Root { t, ..*r });
     let fill = |k: usize| Root::of(seed[k]);
     match pr.case {

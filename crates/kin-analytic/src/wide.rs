@@ -22,7 +22,7 @@ use pulp::x86::V3;
 use pulp::{f64x4, m64x4};
 
 use crate::model::{Buf, Parallel, Position3, PositionCase, Wrist};
-use crate::subproblems::{Roots, Sp4, Wave, near, or_seed, rounding_slack, sp4, tiny};
+use crate::subproblems::{Root, Roots, Sp3, Sp4, Wave, near, or_seed, rounding_slack, sp4, tiny};
 use crate::turns::Window;
 
 /// The scalar solver's inputs, for `T = f64`: `None` for another `T` or a CPU without AVX2.
@@ -102,6 +102,76 @@ pub(crate) fn wrist<T: RealField + Copy>(
 enum Family<'a> {
     Parallel(&'a Parallel<f64>, &'a Roots<f64>),
     Wrist(&'a Wrist<f64>),
+}
+
+/// A 3-joint position problem (`model::solve_position`) whose first two or second and third axes
+/// are revolute and meet or are parallel, with a revolute third, as the scalar solver's inputs for
+/// `T = f64`: `None` for another `T` or case, a CPU without AVX2, or a rare case.
+pub(crate) fn position<T: RealField + Copy>(
+    pr: &Position3<T>,
+    sub: &Sp3<T>,
+    x: &Vector3<T>,
+    p: &Vector3<T>,
+    seed: &[T; 3],
+    win: &[Window<T>],
+    out: &mut Buf<[Root<T>; 3], 4>,
+) -> Option<bool> {
+    #[cfg(test)]
+    if tests::SCALAR.with(|s| s.get()) {
+        return None;
+    }
+    let get = |i: usize| win.get(i).and_then(|w| (w as &dyn Any).downcast_ref::<Window<f64>>().copied());
+    let job = PositionJob {
+        simd: V3::try_new()?,
+        pr: (pr as &dyn Any).downcast_ref::<Position3<f64>>()?,
+        sub: (sub as &dyn Any).downcast_ref::<Sp3<f64>>()?,
+        x: (x as &dyn Any).downcast_ref::<Vector3<f64>>()?,
+        p: (p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
+        seed: (seed as &dyn Any).downcast_ref::<[f64; 3]>()?,
+        win: [get(0)?, get(1)?, get(2)?],
+        out: (out as &mut dyn Any).downcast_mut::<Buf<[Root<f64>; 3], 4>>()?,
+    };
+    let done = job.simd.vectorize(job);
+    #[cfg(test)]
+    tests::USED.with(|u| u.set(u.get() + usize::from(done.is_some())));
+    done
+}
+
+struct PositionJob<'a> {
+    simd: V3,
+    pr: &'a Position3<f64>,
+    sub: &'a Sp3<f64>,
+    x: &'a Vector3<f64>,
+    p: &'a Vector3<f64>,
+    seed: &'a [f64; 3],
+    win: [Window<f64>; 3],
+    out: &'a mut Buf<[Root<f64>; 3], 4>,
+}
+
+impl pulp::NullaryFnOnce for PositionJob<'_> {
+    type Output = Option<bool>;
+    #[inline(always)]
+    fn call(self) -> Option<bool> {
+        let x = X(self.simd);
+        let (mut bad, mut tight) = (x.mask([false; 4]), false);
+        let pr = self.pr;
+        let Some(Position { q, exist, live }) =
+            position_lanes(x, pr, self.sub, self.x, self.p, self.seed, &self.win, pr.slack, &mut bad, &mut tight)?
+        else {
+            return Some(tight);
+        };
+        if x.any(x.and(bad, exist)) {
+            return None;
+        }
+        let q = q.map(|r| (lanes(r.t), lanes(r.c), lanes(r.s)));
+        // The scalar solver's order: lanes 0, 2, 1, 3.
+        for l in [0, 2, 1, 3] {
+            if bits(live)[l] {
+                self.out.push(q.map(|(t, c, s)| Root { t: t[l], c: c[l], s: s[l] }));
+            }
+        }
+        Some(tight)
+    }
 }
 
 struct Job<'a> {
@@ -615,8 +685,9 @@ fn wrist_lanes(x: X, wr: &Wrist<f64>, job: Job<'_>) -> Option<bool> {
     let pw = rt * (wr.w - tool_p) + p;
     let mut bad = x.mask([false; 4]);
     let mut tight = false;
+    let (_, sub) = wr.position.at.filter(|(at, _)| *at == wr.w)?;
     let Some(Position { q: [q1, q2, q3], exist: exist2, live: live2 }) =
-        position_lanes(x, &wr.position, &wr.w, &pw, seed, win, sl, &mut bad, &mut tight)?
+        position_lanes(x, &wr.position, &sub, &wr.w, &pw, seed, win, sl, &mut bad, &mut tight)?
     else {
         return Some(tight);
     };
@@ -691,16 +762,16 @@ struct Position {
 fn position_lanes(
     x: X,
     pr: &Position3<f64>,
+    sub: &Sp3<f64>,
     w: &Vector3<f64>,
     p: &Vector3<f64>,
-    seed: &[f64; 6],
-    win: &[Window<f64>; 6],
+    seed: &[f64],
+    win: &[Window<f64>],
     sl: f64,
     bad: &mut M,
     tight: &mut bool,
 ) -> Option<Option<Position>> {
     let [a1, a2, a3] = &pr.ax;
-    let (_, sub) = pr.at.filter(|(at, _)| at == w)?;
     if a1.prismatic || a2.prismatic || a3.prismatic {
         return None;
     }
@@ -827,8 +898,8 @@ pub(crate) mod tests {
 
         /// The lanes give the scalar solver's solutions, in its order: the UR5 and the Puma 560 (also
         /// from a seed unrelated to the pose, and as copies with every DH parameter moved by up to
-        /// 1e-3: the snapped, polished path), the Z1 from its URDF and the Panda (joint 7 locked, the
-        /// reversed chain).
+        /// 1e-3: the snapped, polished path), the Z1 from its URDF, the Panda (joint 7 locked, the
+        /// reversed chain) and the excavator's tip positions.
         #[test]
         fn lanes_agree_with_the_scalar_solver(q in config(), seed in config(), moved in proptest::array::uniform6(-1e-3..1e-3f64)) {
             prop_assume!(super::V3::try_new().is_some());
@@ -845,11 +916,28 @@ pub(crate) mod tests {
             let panda = kin_robots::panda::<f64>();
             let q7 = SVector::<f64, 7>::from_fn(|i, _| if i < 6 { q[i] } else { seed[0] });
             agree(&panda, &q7, &q7)?;
+            // The excavator's tip (position family, bucket locked), from the pose's own and an
+            // unrelated seed.
+            let excavator = kin_robots::excavator::<f64>();
+            let s = Analytic::new(&excavator).unwrap();
+            let q4 = excavator.clamp_to_limits(&nalgebra::Vector4::new(q[0], q[1], q[2], q[3]));
+            let tip = nalgebra::Point3::from(excavator.fk(&q4).translation.vector);
+            for seed in [q4, nalgebra::Vector4::new(seed[0], seed[1], seed[2], q[3])] {
+                let fast = s.solve_position_all(&tip, &seed);
+                SCALAR.with(|f| f.set(true));
+                let slow = s.solve_position_all(&tip, &seed);
+                SCALAR.with(|f| f.set(false));
+                prop_assert_eq!(fast.len(), slow.len());
+                for (x, y) in fast.iter().zip(slow.iter()) {
+                    prop_assert!((x - y).amax() < 1e-12, "{x} vs {y}");
+                }
+            }
         }
     }
 
     /// The comparison above is not two runs of the scalar solver: the lanes take (nearly) every
-    /// pose of the UR5 and the Puma 560 from random configurations (the scalar solver only the
+    /// pose of the UR5 and the Puma 560, and every tip position of the excavator, from random
+    /// configurations (the scalar solver only the
     /// rare ones: a continuum at a singular configuration and the like).
     #[test]
     fn the_lanes_take_the_poses() {
@@ -867,5 +955,15 @@ pub(crate) mod tests {
             let used = USED.with(|u| u.get()) - before;
             assert!(used >= 98, "{used} of 100");
         }
+        let excavator = kin_robots::excavator::<f64>();
+        let s = Analytic::new(&excavator).unwrap();
+        let before = USED.with(|u| u.get());
+        for _ in 0..100 {
+            let q = excavator.random_configuration(&mut rng);
+            let tip = nalgebra::Point3::from(excavator.fk(&q).translation.vector);
+            assert!(!s.solve_position_all(&tip, &q).is_empty());
+        }
+        let used = USED.with(|u| u.get()) - before;
+        assert!(used >= 98, "{used} of 100");
     }
 }
