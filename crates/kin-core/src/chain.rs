@@ -63,9 +63,34 @@ pub struct Chain<T, const N: usize> {
 }
 
 /// Chains are equal when their joints, base and tool are (the precomputed parts follow from those).
+///
+/// Every number is compared, without stopping at the first difference: a few dozen comparisons
+/// combined with `&` cost less than as many branches (solvers check that they are given the chain
+/// they were built for on every call).
 impl<T: RealField + Copy, const N: usize> PartialEq for Chain<T, N> {
     fn eq(&self, other: &Self) -> bool {
-        self.joints == other.joints && self.base == other.base && self.tool == other.tool
+        let same = |a: &[T], b: &[T]| a.iter().zip(b).fold(true, |e, (x, y)| e & (x == y));
+        let same_iso = |a: &Isometry3<T>, b: &Isometry3<T>| {
+            same(a.translation.vector.as_slice(), b.translation.vector.as_slice())
+                & same(a.rotation.coords.as_slice(), b.rotation.coords.as_slice())
+        };
+        let joints = self.joints.iter().zip(&other.joints).fold(true, |e, (a, b)| {
+            let (x, y) = (a.dh(), b.dh());
+            let limits = match (a.limits(), b.limits()) {
+                (Limits::Continuous, Limits::Continuous) => true,
+                (Limits::Bounded { lower: l1, upper: u1 }, Limits::Bounded { lower: l2, upper: u2 }) => {
+                    (l1 == l2) & (u1 == u2)
+                }
+                _ => false,
+            };
+            e & (a.kind() == b.kind())
+                & (x.a == y.a)
+                & (x.alpha == y.alpha)
+                & (x.d == y.d)
+                & (x.theta == y.theta)
+                & limits
+        });
+        joints & same_iso(&self.base, &other.base) & same_iso(&self.tool, &other.tool)
     }
 }
 
