@@ -519,13 +519,17 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
     }
 
     fn position_at(&self, plan: &PositionPlan<T>, p: &Vector3<T>, seed: &SVector<T, N>, out: &mut Solutions<T, N>) {
-        let (prepared, x, dev) = match plan.fixed {
-            Some((pr, _, dev)) if N > 3 => (pr, self.tool_at(&plan.free, seed, false).1, dev),
-            Some(f) => f,
+        let rebuilt;
+        let (prepared, x, dev) = match &plan.fixed {
+            Some((pr, _, dev)) if N > 3 => (pr, self.tool_at(&plan.free, seed, false).1, *dev),
+            Some((pr, x, dev)) => (pr, *x, *dev),
             None => {
                 let m = model(&self.chain, &plan.free, &Self::masked(seed, &plan.free));
                 match detect_position(&m.axes, self.tolerance) {
-                    Some((pr, dev)) => (pr, m.tool_p, dev),
+                    Some((pr, dev)) => {
+                        rebuilt = pr;
+                        (&rebuilt, m.tool_p, dev)
+                    }
                     None => return,
                 }
             }
@@ -537,7 +541,7 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
         } else {
             core::array::from_fn(|k| self.windows[plan.free[k]].widened(nudge()))
         };
-        let tight = solve_position(&prepared, &x, p, plan.free.map(|i| seed[i]), &win, &mut buf);
+        let tight = solve_position(prepared, &x, p, plan.free.map(|i| seed[i]), &win, &mut buf);
         for m in buf.as_slice() {
             let mut q = *seed;
             for (k, &i) in plan.free.iter().enumerate() {

@@ -22,9 +22,9 @@ pub(crate) struct Root<T> {
 }
 
 impl<T: RealField + Copy> Root<T> {
-    /// The angle `t` (one `sin_cos`).
+    /// The angle `t` (one `sin_cos`, kin-core's).
     pub fn of(t: T) -> Self {
-        let (s, c) = t.sin_cos();
+        let (s, c) = kin_core::sin_cos(t);
         Root { t, c, s }
     }
 

@@ -69,7 +69,7 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
             let joint = &self.joints[i];
             let (ca, sa) = self.alpha_cs[i];
             let (theta, d) = joint.theta_d(q[i]);
-            let (st, ct) = crate::lanes::scalar_sin_cos(theta);
+            let (st, ct) = crate::sin_cos(theta);
             let u = f.y * ca + f.z * sa;
             let w = f.z * ca - f.y * sa;
             f = Frame { x: f.x * ct + u * st, y: u * ct - f.x * st, z: w, p: f.p + f.x * joint.a() + w * d };

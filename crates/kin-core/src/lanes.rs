@@ -313,25 +313,6 @@ pub(crate) fn sin_cos<T: RealField + Copy, X: Lanes>(x: X, v: X::V) -> (X::V, X:
     (x.mul_add(a, sin_r, x.mul(b, cos_r)), x.neg_mul_add(b, sin_r, x.mul(a, cos_r)))
 }
 
-/// `(sin v, cos v)` of one value, as the scalar forward kinematics needs it: for `f64` and `f32` the
-/// lanes' polynomials on one lane of plain scalar code (a third of the C library's `sin_cos`, which
-/// also saves and restores the rounding mode on every call), for other types (dual numbers) the
-/// type's own `sin_cos`. Within 2 ulp of the library (tested below); arguments beyond
-/// [`LaneFloat::REDUCE_LIMIT`] and non-finite ones go to the library.
-#[inline(always)]
-pub(crate) fn scalar_sin_cos<T: RealField + Copy>(v: T) -> (T, T) {
-    use core::any::Any;
-    if let Some(&x) = (&v as &dyn Any).downcast_ref::<f64>() {
-        let (s, c) = sin_cos::<f64, _>(f64::lanes::<pulp::Scalar, false>(pulp::Scalar), x);
-        return (T::from_subset(&s), T::from_subset(&c));
-    }
-    if let Some(&x) = (&v as &dyn Any).downcast_ref::<f32>() {
-        let (s, c) = sin_cos::<f32, _>(f32::lanes::<pulp::Scalar, false>(pulp::Scalar), x);
-        return (T::from_subset(&f64::from(s)), T::from_subset(&f64::from(c)));
-    }
-    v.sin_cos()
-}
-
 /// A computation on lanes of `F`, written once for every instruction set; [`Isa::run`] runs it.
 pub(crate) trait Kernel {
     type F: LaneFloat;
@@ -475,24 +456,6 @@ mod tests {
                 assert!((c[l] - rc).abs() <= 2.4e-7, "cos({}) = {} vs {}", x[l], c[l], rc);
             }
         }
-    }
-
-    /// The forward kinematics' `sin_cos`: the lanes' for f64 and f32 (checked against the library
-    /// above and here), the type's own otherwise.
-    #[test]
-    fn scalar_sin_cos_follows_the_library() {
-        for x in [0.3f64, -2.0, 7.0, 99_999.0, 100_001.0, -3.0e7, 0.0, f64::NAN, f64::INFINITY] {
-            let ((s, c), (rs, rc)) = (scalar_sin_cos(x), x.sin_cos());
-            assert!((s - rs).abs() <= 4e-16 || (s.is_nan() && rs.is_nan()), "sin({x})");
-            assert!((c - rc).abs() <= 4e-16 || (c.is_nan() && rc.is_nan()), "cos({x})");
-            let x = x as f32;
-            let ((s, c), (rs, rc)) = (scalar_sin_cos(x), x.sin_cos());
-            assert!((s - rs).abs() <= 2.4e-7 || (s.is_nan() && rs.is_nan()), "sin({x})");
-            assert!((c - rc).abs() <= 2.4e-7 || (c.is_nan() && rc.is_nan()), "cos({x})");
-        }
-        let d = num_dual::Dual64::new(0.4, 1.0);
-        let (s, c) = scalar_sin_cos(d);
-        assert_eq!((s, c), nalgebra::ComplexField::sin_cos(d));
     }
 
     #[test]

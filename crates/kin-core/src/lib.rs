@@ -13,6 +13,7 @@ mod joint;
 mod kinematics;
 mod lanes;
 mod random;
+mod trig;
 #[cfg(feature = "serde")]
 pub mod robot_file;
 #[cfg(feature = "proptest-support")]
@@ -24,6 +25,7 @@ pub use chain::Chain;
 pub use dyn_chain::{DynChain, MAX_DOF};
 pub use error::KinError;
 pub use joint::{Dh, Joint, JointKind, Limits};
+pub use trig::sin_cos;
 pub use random::SplitMix64;
 
 /// The nalgebra version kin-core is built on, re-exported so users name the same types.
