@@ -165,7 +165,7 @@ impl<T: RealField + Copy> Position3<T> {
     }
 
     /// The subproblem that depends on `x` alone (joint 3's, or joint 3's after joint 1's).
-    fn x_subproblem(&self, x: &Vector3<T>) -> Option<Sp3<T>> {
+    pub(crate) fn x_subproblem(&self, x: &Vector3<T>) -> Option<Sp3<T>> {
         let [a1, a2, a3] = &self.ax;
         match self.case {
             PositionCase::FirstMeetsSecond if !a3.prismatic => Some(Sp3::new(&a3.h, &(x - a3.o), &(a1.o - a3.o))),
@@ -272,15 +272,13 @@ pub(crate) fn solve_position<T: RealField + Copy>(
     let [a1, a2, a3] = &pr.ax;
     let sl = pr.slack;
     let mut tight = false;
-    let sub = pr.sub(x);
     // f64 on AVX2, all revolute with the first two or last two axes meeting or parallel: the
     // branches side by side (the same arithmetic); else, or for a rare case there, branch by branch.
     #[cfg(target_arch = "x86_64")]
-    if let Some(sub) = &sub
-        && let Some(t) = crate::wide::position(pr, sub, x, p, &seed, win, out)
-    {
+    if let Some(t) = crate::wide::position(pr, x, p, &seed, win, out) {
         return t;
     }
+    let sub = pr.sub(x);
     let fit = |k: usize, r: &Root<T>| win[k].nearest(r.t, seed[k]).map(|t| Root { t, ..*r });
     let fill = |k: usize| Root::of(seed[k]);
     match pr.case {

@@ -246,7 +246,7 @@ pub(crate) fn sp4<T: RealField + Copy>(h: &Vector3<T>, k: &Vector3<T>, u: &Vecto
 /// `delta` (subproblem 4 with `h = w`, `d = (|u|^2 + |w|^2 - delta^2) / 2`).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Sp3<T> {
-    four: Sp4<T>,
+    pub four: Sp4<T>,
     /// `(|u|^2 + |w|^2) / 2`.
     pub half: T,
 }

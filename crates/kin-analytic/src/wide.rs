@@ -22,7 +22,7 @@ use pulp::x86::V3;
 use pulp::{f64x4, m64x4};
 
 use crate::model::{Buf, Parallel, Position3, PositionCase, Wrist};
-use crate::subproblems::{Root, Roots, Sp3, Sp4, Wave, near, or_seed, rounding_slack, sp4, tiny};
+use crate::subproblems::{Root, Roots, Sp3, Sp4, Wave, near, or_seed, rounding_slack, tiny};
 use crate::turns::Window;
 
 /// The scalar solver's inputs, for `T = f64`: `None` for another `T` or a CPU without AVX2.
@@ -109,7 +109,6 @@ enum Family<'a> {
 /// `T = f64`: `None` for another `T` or case, a CPU without AVX2, or a rare case.
 pub(crate) fn position<T: RealField + Copy>(
     pr: &Position3<T>,
-    sub: &Sp3<T>,
     x: &Vector3<T>,
     p: &Vector3<T>,
     seed: &[T; 3],
@@ -124,7 +123,6 @@ pub(crate) fn position<T: RealField + Copy>(
     let job = PositionJob {
         simd: V3::try_new()?,
         pr: (pr as &dyn Any).downcast_ref::<Position3<f64>>()?,
-        sub: (sub as &dyn Any).downcast_ref::<Sp3<f64>>()?,
         x: (x as &dyn Any).downcast_ref::<Vector3<f64>>()?,
         p: (p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
         seed: (seed as &dyn Any).downcast_ref::<[f64; 3]>()?,
@@ -140,7 +138,6 @@ pub(crate) fn position<T: RealField + Copy>(
 struct PositionJob<'a> {
     simd: V3,
     pr: &'a Position3<f64>,
-    sub: &'a Sp3<f64>,
     x: &'a Vector3<f64>,
     p: &'a Vector3<f64>,
     seed: &'a [f64; 3],
@@ -155,8 +152,9 @@ impl pulp::NullaryFnOnce for PositionJob<'_> {
         let x = X(self.simd);
         let (mut bad, mut tight) = (x.mask([false; 4]), false);
         let pr = self.pr;
+        let sub = pr.at.filter(|(at, _)| at == self.x).map(|(_, sub)| sub);
         let Some(Position { q, exist, live }) =
-            position_lanes(x, pr, self.sub, self.x, self.p, self.seed, &self.win, pr.slack, &mut bad, &mut tight)?
+            position_lanes(x, pr, sub.as_ref(), self.x, self.p, self.seed, &self.win, pr.slack, &mut bad, &mut tight)?
         else {
             return Some(tight);
         };
@@ -288,6 +286,12 @@ impl X {
         use pulp::m64;
         m64x4(m64::new(b[0]), m64::new(b[1]), m64::new(b[2]), m64::new(b[3]))
     }
+}
+
+/// `a` in lane 0, `b` in the others.
+#[inline(always)]
+fn pack(a: &Vector3<f64>, b: &Vector3<f64>) -> V {
+    V { x: f64x4(a.x, b.x, b.x, b.x), y: f64x4(a.y, b.y, b.y, b.y), z: f64x4(a.z, b.z, b.z, b.z) }
 }
 
 #[inline(always)]
@@ -484,6 +488,29 @@ impl X {
             tight: self.and(exists, self.lt(off, self.k(near::<f64>()))),
             steep: self.and(exists, self.lt(off, self.k(1e-2))),
         }
+    }
+
+    /// `Sp4::new(h, k, u)` of two problems at once (lanes 0 and 1), as scalar subproblems, and for
+    /// each whether its sinusoid needs the scaled path (then the value is not to be used).
+    #[inline(always)]
+    fn sp4_new(self, one: [Vector3<f64>; 3], two: [Vector3<f64>; 3]) -> [(Sp4<f64>, bool); 2] {
+        let (h, k, u) = (pack(&one[0], &two[0]), pack(&one[1], &two[1]), pack(&one[2], &two[2]));
+        let ku = self.dot(k, u);
+        let up = self.vsub(u, self.vscale(k, ku));
+        let scale = self.sqrt(self.mul(self.dot(h, h), self.dot(u, u)));
+        let (a, b) = (self.dot(h, up), self.dot(h, self.cross(k, u)));
+        let mut flags = self.mask([false; 4]);
+        let phi = self.of_xy(a, b, &mut flags);
+        let r = self.sqrt(self.add(self.mul(a, a), self.mul(b, b)));
+        let inv_r = self.div(self.k(1.0), r);
+        let offset = self.mul(self.dot(h, k), ku);
+        let (r, inv_r, offset, scale, flags) = (lanes(r), lanes(inv_r), lanes(offset), lanes(scale), bits(flags));
+        let (t, c, s) = (lanes(phi.t), lanes(phi.c), lanes(phi.s));
+        let sp4 = |i: usize| {
+            let wave = Wave { r: r[i], inv_r: inv_r[i], phi: Root { t: t[i], c: c[i], s: s[i] } };
+            (Sp4 { wave, offset: offset[i], scale: scale[i] }, flags[i])
+        };
+        [sp4(0), sp4(1)]
     }
 
     /// Subproblem 4 `h . R(k, theta) u = d` for fixed `h`, `k`, `d` and `u` in lanes (as
@@ -687,7 +714,7 @@ fn wrist_lanes(x: X, wr: &Wrist<f64>, job: Job<'_>) -> Option<bool> {
     let mut tight = false;
     let (_, sub) = wr.position.at.filter(|(at, _)| *at == wr.w)?;
     let Some(Position { q: [q1, q2, q3], exist: exist2, live: live2 }) =
-        position_lanes(x, &wr.position, &sub, &wr.w, &pw, seed, win, sl, &mut bad, &mut tight)?
+        position_lanes(x, &wr.position, Some(&sub), &wr.w, &pw, seed, win, sl, &mut bad, &mut tight)?
     else {
         return Some(tight);
     };
@@ -755,14 +782,15 @@ struct Position {
 }
 
 /// `model::solve_position` on lanes, for the cases with two revolute axes meeting or parallel and a
-/// revolute third (the Puma's shoulder, the OPW arms' and the excavator's parallel pair), with `x`'s
-/// subproblem prepared: `Some(None)` when the first subproblem has no root, `None` for another case.
+/// revolute third (the Puma's shoulder, the OPW arms' and the excavator's parallel pair); `sub` is
+/// `w`'s subproblem if prepared. `Some(None)` when the first subproblem has no root, `None` for
+/// another case.
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn position_lanes(
     x: X,
     pr: &Position3<f64>,
-    sub: &Sp3<f64>,
+    sub: Option<&Sp3<f64>>,
     w: &Vector3<f64>,
     p: &Vector3<f64>,
     seed: &[f64],
@@ -777,9 +805,19 @@ fn position_lanes(
     }
     match pr.case {
         PositionCase::SecondParallelThird => {
-            // q1 (scalar: its subproblem depends on the target), then q3, then q2.
+            // q1 (its subproblem depends on the target), then q3, then q2. The subproblems of q1 and
+            // (unless prepared) of q3 are set up side by side in lanes 0 and 1.
             let h = a2.h;
-            let q1s = or_seed(sp4(&(p - a1.o), &a1.h, &h, h.dot(&(w - a1.o)), sl), seed[0], tight);
+            let [(first, odd1), (four, odd3)] = x.sp4_new([p - a1.o, a1.h, h], [a2.o - a3.o, a3.h, w - a3.o]);
+            let sub = match sub {
+                Some(sub) => *sub,
+                None if !odd3 => Sp3 { four, half: ((w - a3.o).norm_squared() + (a2.o - a3.o).norm_squared()) * 0.5 },
+                None => return None,
+            };
+            if odd1 {
+                return None;
+            }
+            let q1s = or_seed(first.solve(h.dot(&(w - a1.o)), sl), seed[0], tight);
             if q1s.n == 0 {
                 return Some(None);
             }
@@ -801,6 +839,10 @@ fn position_lanes(
         }
         PositionCase::FirstMeetsSecond => {
             // q3 (scalar: one subproblem of |p - S|), then q2, then q1.
+            let sub = match sub {
+                Some(sub) => *sub,
+                None => pr.x_subproblem(w)?,
+            };
             let s = a1.o;
             let ps = p - s;
             let q3s = or_seed(sub.solve(ps.norm(), sl), seed[2], tight);
