@@ -1,19 +1,25 @@
-//! The three-parallel-axes family (the UR arms) and the spherical wrist behind two parallel axes
-//! (Puma 560, OPW arms) for `f64` on AVX2: a pose's branches side by side in the four lanes of a
-//! 256-bit register.
+//! Closed forms for `f64` on AVX2 with a pose's branches side by side in the four lanes of a 256-bit
+//! register: the three-parallel-axes family (the UR arms), the spherical wrist behind two meeting or
+//! two parallel axes (the Puma 560, the Panda's reversed chain, the OPW arms), and those 3-joint
+//! position problems alone (the excavator).
 //!
-//! The closed form is a tree of 2 x 2 x 2 branches (three parallel axes: `q1`, then `q5`, then `q3`;
-//! the wrist: `q1`, then `q3`, then `q5`). The scalar solver walks it branch by branch; here the 4
-//! branches of its first two levels are the 4 lanes of one register, and the 8 solutions two
-//! registers (the last level's two roots), so each division, square root and arctangent runs once for
-//! 4 branches, and no branch of the code depends on a root. A branch that does not exist (a missing root, a value outside the limits) is a dead lane:
-//! computed like the others, then masked. The arithmetic is the scalar solver's (`model::solve6`),
-//! operation for operation and without fused multiply-adds; rare cases (a continuum, a direction on
-//! an axis of the arctangent, a tiny or huge subproblem-1 direction, a seed many turns away) make
-//! [`parallel`] answer `None`, and the scalar solver takes the pose instead.
+//! A closed form is a tree of up to 2 x 2 x 2 branches (three parallel axes: `q1`, then `q5`, then
+//! `q3`; the wrist: the position's two levels, then `q5`). The scalar solver walks it branch by
+//! branch; here the 4 branches of its first two levels are the 4 lanes of one register, and the 8
+//! solutions two registers (the last level's two roots), so each division, square root and
+//! arctangent runs once for 4 branches, and no branch of the code depends on a root. A branch that
+//! does not exist (a missing root, a value outside the limits) is a dead lane: computed like the
+//! others, then masked. The arithmetic is the scalar solver's (`model::solve6`,
+//! `model::solve_position`), operation for operation and without fused multiply-adds. Rare cases
+//! (a continuum, an arctangent of a direction on an axis, a tiny or huge subproblem-1 direction, a
+//! seed many turns away) make the entry points answer `None` having written nothing, and the scalar
+//! solver takes the problem instead.
 //!
 //! The instruction set is detected at run time (pulp's `V3`: AVX2 and FMA, x86-64-v3); other CPUs,
-//! other targets and other scalar types use the scalar solver.
+//! other targets and other scalar types use the scalar solver. The solver's data reach the lanes by
+//! `Any` downcasts (no unsafe code): they succeed exactly when `T` is `f64`. No closure in the lane
+//! code calls an intrinsic: one that LLVM declined to inline would be compiled without AVX2, its
+//! intrinsics then function calls.
 
 use core::any::Any;
 
@@ -25,7 +31,35 @@ use crate::model::{Buf, Parallel, Position3, PositionCase, Wrist};
 use crate::subproblems::{Root, Roots, Sp3, Sp4, Wave, near, or_seed, rounding_slack, tiny};
 use crate::turns::Window;
 
-/// The scalar solver's inputs, for `T = f64`: `None` for another `T` or a CPU without AVX2.
+/// `x` as an `F` when it is one (`T` is `f64`).
+fn cast<U: 'static, F: 'static>(x: &U) -> Option<&F> {
+    (x as &dyn Any).downcast_ref()
+}
+
+fn cast_mut<U: 'static, F: 'static>(x: &mut U) -> Option<&mut F> {
+    (x as &mut dyn Any).downcast_mut()
+}
+
+/// The CPU's AVX2 (none in the tests that compare with the scalar solver).
+fn avx2() -> Option<V3> {
+    #[cfg(test)]
+    if tests::SCALAR.with(|s| s.get()) {
+        return None;
+    }
+    V3::try_new()
+}
+
+/// Runs `job` on the lanes (and counts, in the tests, the problems the lanes took).
+fn run<J: pulp::NullaryFnOnce<Output = Option<bool>>>(simd: V3, job: J) -> Option<bool> {
+    let done = simd.vectorize(job);
+    #[cfg(test)]
+    tests::USED.with(|u| u.set(u.get() + usize::from(done.is_some())));
+    done
+}
+
+/// The three-parallel-axes family's branches under `q1`'s roots `q1s`, from `model::solve6`'s
+/// data: the solutions written to `out` and whether a root was near a double root, or `None`
+/// (nothing written) for another `T`, a CPU without AVX2 or a rare case.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn parallel<T: RealField + Copy>(
     pa: &Parallel<T>,
@@ -38,33 +72,22 @@ pub(crate) fn parallel<T: RealField + Copy>(
     q1s: &Roots<T>,
     out: &mut Buf<[T; 6], 8>,
 ) -> Option<bool> {
-    #[cfg(test)]
-    if tests::SCALAR.with(|s| s.get()) {
-        return None;
-    }
-    let any = |x: &dyn Any| x.downcast_ref::<f64>().copied();
     let job = Job {
-        simd: V3::try_new()?,
-        family: Family::Parallel(
-            (pa as &dyn Any).downcast_ref::<Parallel<f64>>()?,
-            (q1s as &dyn Any).downcast_ref::<Roots<f64>>()?,
-        ),
-        tool_p: (tool_p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
-        rt: (rt as &dyn Any).downcast_ref::<Matrix3<f64>>()?,
-        p: (p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
-        seed: (seed as &dyn Any).downcast_ref::<[f64; 6]>()?,
-        win: (win as &dyn Any).downcast_ref::<[Window<f64>; 6]>()?,
-        slack: any(&slack)?,
-        out: (out as &mut dyn Any).downcast_mut::<Buf<[f64; 6], 8>>()?,
+        family: Family::Parallel(cast(pa)?, cast(q1s)?),
+        tool_p: cast(tool_p)?,
+        rt: cast(rt)?,
+        p: cast(p)?,
+        seed: cast(seed)?,
+        win: cast(win)?,
+        slack: *cast(&slack)?,
+        out: cast_mut(out)?,
+        simd: avx2()?,
     };
-    let done = job.simd.vectorize(job);
-    #[cfg(test)]
-    tests::USED.with(|u| u.set(u.get() + usize::from(done.is_some())));
-    done
+    run(job.simd, job)
 }
 
-/// The spherical wrist behind axes 2 and 3 parallel (all revolute), as the scalar solver's inputs
-/// for `T = f64`: `None` for another `T` or case, a CPU without AVX2, or a rare case.
+/// The spherical wrist whose position part has two revolute axes meeting or parallel, from
+/// `model::solve6`'s data: as [`parallel`].
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn wrist<T: RealField + Copy>(
     wr: &Wrist<T>,
@@ -76,26 +99,18 @@ pub(crate) fn wrist<T: RealField + Copy>(
     slack: T,
     out: &mut Buf<[T; 6], 8>,
 ) -> Option<bool> {
-    #[cfg(test)]
-    if tests::SCALAR.with(|s| s.get()) {
-        return None;
-    }
-    let wr = (wr as &dyn Any).downcast_ref::<Wrist<f64>>()?;
     let job = Job {
-        simd: V3::try_new()?,
-        tool_p: (tool_p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
-        rt: (rt as &dyn Any).downcast_ref::<Matrix3<f64>>()?,
-        p: (p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
-        seed: (seed as &dyn Any).downcast_ref::<[f64; 6]>()?,
-        win: (win as &dyn Any).downcast_ref::<[Window<f64>; 6]>()?,
-        slack: (&slack as &dyn Any).downcast_ref::<f64>().copied()?,
-        out: (out as &mut dyn Any).downcast_mut::<Buf<[f64; 6], 8>>()?,
-        family: Family::Wrist(wr),
+        family: Family::Wrist(cast(wr)?),
+        tool_p: cast(tool_p)?,
+        rt: cast(rt)?,
+        p: cast(p)?,
+        seed: cast(seed)?,
+        win: cast(win)?,
+        slack: *cast(&slack)?,
+        out: cast_mut(out)?,
+        simd: avx2()?,
     };
-    let done = job.simd.vectorize(job);
-    #[cfg(test)]
-    tests::USED.with(|u| u.set(u.get() + usize::from(done.is_some())));
-    done
+    run(job.simd, job)
 }
 
 /// Which family a [`Job`] solves.
@@ -104,9 +119,8 @@ enum Family<'a> {
     Wrist(&'a Wrist<f64>),
 }
 
-/// A 3-joint position problem (`model::solve_position`) whose first two or second and third axes
-/// are revolute and meet or are parallel, with a revolute third, as the scalar solver's inputs for
-/// `T = f64`: `None` for another `T` or case, a CPU without AVX2, or a rare case.
+/// A 3-joint position problem whose first two axes meet or second and third are parallel (all
+/// revolute), from `model::solve_position`'s data: as [`parallel`], for `M_1 M_2 M_3 x = p`.
 pub(crate) fn position<T: RealField + Copy>(
     pr: &Position3<T>,
     x: &Vector3<T>,
@@ -115,33 +129,27 @@ pub(crate) fn position<T: RealField + Copy>(
     win: &[Window<T>],
     out: &mut Buf<[Root<T>; 3], 4>,
 ) -> Option<bool> {
-    #[cfg(test)]
-    if tests::SCALAR.with(|s| s.get()) {
-        return None;
-    }
-    let get = |i: usize| win.get(i).and_then(|w| (w as &dyn Any).downcast_ref::<Window<f64>>().copied());
+    let win: &[Window<T>; 3] = win.get(..3)?.try_into().ok()?;
     let job = PositionJob {
-        simd: V3::try_new()?,
-        pr: (pr as &dyn Any).downcast_ref::<Position3<f64>>()?,
-        x: (x as &dyn Any).downcast_ref::<Vector3<f64>>()?,
-        p: (p as &dyn Any).downcast_ref::<Vector3<f64>>()?,
-        seed: (seed as &dyn Any).downcast_ref::<[f64; 3]>()?,
-        win: [get(0)?, get(1)?, get(2)?],
-        out: (out as &mut dyn Any).downcast_mut::<Buf<[Root<f64>; 3], 4>>()?,
+        pr: cast(pr)?,
+        x: cast(x)?,
+        p: cast(p)?,
+        seed: cast(seed)?,
+        win: cast(win)?,
+        out: cast_mut(out)?,
+        simd: avx2()?,
     };
-    let done = job.simd.vectorize(job);
-    #[cfg(test)]
-    tests::USED.with(|u| u.set(u.get() + usize::from(done.is_some())));
-    done
+    run(job.simd, job)
 }
 
+/// A position problem's data in `f64`, run inside pulp's AVX2 function.
 struct PositionJob<'a> {
     simd: V3,
     pr: &'a Position3<f64>,
     x: &'a Vector3<f64>,
     p: &'a Vector3<f64>,
     seed: &'a [f64; 3],
-    win: [Window<f64>; 3],
+    win: &'a [Window<f64>; 3],
     out: &'a mut Buf<[Root<f64>; 3], 4>,
 }
 
@@ -154,7 +162,7 @@ impl pulp::NullaryFnOnce for PositionJob<'_> {
         let pr = self.pr;
         let sub = pr.at.filter(|(at, _)| at == self.x).map(|(_, sub)| sub);
         let Some(Position { q, exist, live }) =
-            position_lanes(x, pr, sub.as_ref(), self.x, self.p, self.seed, &self.win, pr.slack, &mut bad, &mut tight)?
+            position_lanes(x, pr, sub.as_ref(), self.x, self.p, self.seed, self.win, pr.slack, &mut bad, &mut tight)?
         else {
             return Some(tight);
         };
@@ -172,6 +180,7 @@ impl pulp::NullaryFnOnce for PositionJob<'_> {
     }
 }
 
+/// A pose problem's data in `f64`, run inside pulp's AVX2 function.
 struct Job<'a> {
     simd: V3,
     family: Family<'a>,
