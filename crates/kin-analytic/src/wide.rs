@@ -72,18 +72,7 @@ pub(crate) fn parallel<T: RealField + Copy>(
     q1s: &Roots<T>,
     out: &mut Buf<[T; 6], 8>,
 ) -> Option<bool> {
-    let job = Job {
-        family: Family::Parallel(cast(pa)?, cast(q1s)?),
-        tool_p: cast(tool_p)?,
-        rt: cast(rt)?,
-        p: cast(p)?,
-        seed: cast(seed)?,
-        win: cast(win)?,
-        slack: *cast(&slack)?,
-        out: cast_mut(out)?,
-        simd: avx2()?,
-    };
-    run(job.simd, job)
+    pose(Family::Parallel(cast(pa)?, cast(q1s)?), tool_p, rt, p, seed, win, slack, out)
 }
 
 /// The spherical wrist whose position part has two revolute axes meeting or parallel, from
@@ -99,8 +88,23 @@ pub(crate) fn wrist<T: RealField + Copy>(
     slack: T,
     out: &mut Buf<[T; 6], 8>,
 ) -> Option<bool> {
+    pose(Family::Wrist(cast(wr)?), tool_p, rt, p, seed, win, slack, out)
+}
+
+/// A pose family's lanes on `model::solve6`'s data.
+#[allow(clippy::too_many_arguments)]
+fn pose<T: RealField + Copy>(
+    family: Family<'_>,
+    tool_p: &Vector3<T>,
+    rt: &Matrix3<T>,
+    p: &Vector3<T>,
+    seed: &[T; 6],
+    win: &[Window<T>; 6],
+    slack: T,
+    out: &mut Buf<[T; 6], 8>,
+) -> Option<bool> {
     let job = Job {
-        family: Family::Wrist(cast(wr)?),
+        family,
         tool_p: cast(tool_p)?,
         rt: cast(rt)?,
         p: cast(p)?,
@@ -212,70 +216,42 @@ struct X(V3);
 type F = f64x4;
 type M = m64x4;
 
+/// `X`'s methods that are one of V3's `f64x4` operations under a short name.
+macro_rules! ops {
+    ($($name:ident => $op:ident($($a:ident: $t:ty),*) -> $out:ty;)*) => {
+        impl X {
+            $(
+                #[inline(always)]
+                fn $name(self, $($a: $t),*) -> $out {
+                    self.0.$op($($a),*)
+                }
+            )*
+        }
+    };
+}
+
+ops! {
+    k => splat_f64x4(v: f64) -> F;
+    add => add_f64x4(a: F, b: F) -> F;
+    sub => sub_f64x4(a: F, b: F) -> F;
+    mul => mul_f64x4(a: F, b: F) -> F;
+    div => div_f64x4(a: F, b: F) -> F;
+    sqrt => sqrt_f64x4(a: F) -> F;
+    abs => abs_f64x4(a: F) -> F;
+    lt => cmp_lt_f64x4(a: F, b: F) -> M;
+    le => cmp_le_f64x4(a: F, b: F) -> M;
+    gt => cmp_gt_f64x4(a: F, b: F) -> M;
+    ge => cmp_ge_f64x4(a: F, b: F) -> M;
+    and => and_m64x4(a: M, b: M) -> M;
+    or => or_m64x4(a: M, b: M) -> M;
+    not => not_m64x4(a: M) -> M;
+    sel => select_f64x4(m: M, a: F, b: F) -> F;
+}
+
 impl X {
-    #[inline(always)]
-    fn k(self, v: f64) -> F {
-        self.0.splat_f64x4(v)
-    }
-    #[inline(always)]
-    fn add(self, a: F, b: F) -> F {
-        self.0.add_f64x4(a, b)
-    }
-    #[inline(always)]
-    fn sub(self, a: F, b: F) -> F {
-        self.0.sub_f64x4(a, b)
-    }
-    #[inline(always)]
-    fn mul(self, a: F, b: F) -> F {
-        self.0.mul_f64x4(a, b)
-    }
-    #[inline(always)]
-    fn div(self, a: F, b: F) -> F {
-        self.0.div_f64x4(a, b)
-    }
-    #[inline(always)]
-    fn sqrt(self, a: F) -> F {
-        self.0.sqrt_f64x4(a)
-    }
-    #[inline(always)]
-    fn abs(self, a: F) -> F {
-        self.0.abs_f64x4(a)
-    }
     #[inline(always)]
     fn neg(self, a: F) -> F {
         self.0.xor_f64x4(a, self.k(-0.0))
-    }
-    #[inline(always)]
-    fn lt(self, a: F, b: F) -> M {
-        self.0.cmp_lt_f64x4(a, b)
-    }
-    #[inline(always)]
-    fn le(self, a: F, b: F) -> M {
-        self.0.cmp_le_f64x4(a, b)
-    }
-    #[inline(always)]
-    fn gt(self, a: F, b: F) -> M {
-        self.0.cmp_gt_f64x4(a, b)
-    }
-    #[inline(always)]
-    fn ge(self, a: F, b: F) -> M {
-        self.0.cmp_ge_f64x4(a, b)
-    }
-    #[inline(always)]
-    fn and(self, a: M, b: M) -> M {
-        self.0.and_m64x4(a, b)
-    }
-    #[inline(always)]
-    fn or(self, a: M, b: M) -> M {
-        self.0.or_m64x4(a, b)
-    }
-    #[inline(always)]
-    fn not(self, a: M) -> M {
-        self.0.not_m64x4(a)
-    }
-    #[inline(always)]
-    fn sel(self, m: M, a: F, b: F) -> F {
-        self.0.select_f64x4(m, a, b)
     }
     /// `|a|` with the sign of `s` (`a >= 0`).
     #[inline(always)]
