@@ -40,6 +40,13 @@ fn cast_mut<U: 'static, F: 'static>(x: &mut U) -> Option<&mut F> {
     (x as &mut dyn Any).downcast_mut()
 }
 
+/// Whether the lanes solve this position case (see [`position_lanes`]): checked before anything is
+/// set up, so that the other cases (the Stanford arm's prismatic joint) lose no time.
+fn on_lanes<T: RealField + Copy>(pr: &Position3<T>) -> bool {
+    matches!(pr.case, PositionCase::SecondParallelThird | PositionCase::FirstMeetsSecond)
+        && pr.ax.iter().all(|a| !a.prismatic)
+}
+
 /// The CPU's AVX2 (none in the tests that compare with the scalar solver).
 fn avx2() -> Option<V3> {
     #[cfg(test)]
@@ -88,6 +95,9 @@ pub(crate) fn wrist<T: RealField + Copy>(
     slack: T,
     out: &mut Buf<[T; 6], 8>,
 ) -> Option<bool> {
+    if !on_lanes(&wr.position) {
+        return None;
+    }
     pose(Family::Wrist(cast(wr)?), tool_p, rt, p, seed, win, slack, out)
 }
 
@@ -133,6 +143,9 @@ pub(crate) fn position<T: RealField + Copy>(
     win: &[Window<T>],
     out: &mut Buf<[Root<T>; 3], 4>,
 ) -> Option<bool> {
+    if !on_lanes(pr) {
+        return None;
+    }
     let win: &[Window<T>; 3] = win.get(..3)?.try_into().ok()?;
     let job = PositionJob {
         pr: cast(pr)?,
