@@ -86,8 +86,9 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
 
     /// Forward kinematics: the tool frame's pose in the world, `base * A_1(q_1) * ... * A_N(q_N) * tool`.
     ///
-    /// Allocates nothing. A non-finite joint value gives a non-finite pose. For the same pose with a
-    /// rotation matrix (cheaper: no quaternion conversion) use [`Chain::fk_matrix`].
+    /// Allocates nothing. A non-finite joint value gives a non-finite pose. Each joint's sine and
+    /// cosine come from [`crate::sin_cos`] (within 2 ulp of the C library's). For the same pose with
+    /// a rotation matrix (cheaper: no quaternion conversion) use [`Chain::fk_matrix`].
     ///
     /// ```
     /// use kin_core::{Chain, Joint};
