@@ -535,8 +535,9 @@ pub(crate) fn solve6<T: RealField + Copy>(
     let fill = |k: usize| Root::of(seed[k]);
     match &pr.family {
         Pose6::Wrist(wr) => {
-            // f64 on AVX2, axes 2 and 3 parallel: the branches side by side (the same arithmetic);
-            // else, or for a rare case there, branch by branch.
+            // f64 on AVX2, the position part's first two axes meeting or second and third parallel:
+            // the branches side by side (the same arithmetic); else, or for a rare case there, branch
+            // by branch.
             #[cfg(target_arch = "x86_64")]
             let wide = crate::wide::wrist(wr, &pr.tool_p, &rt, &p, &seed, win, sl, out);
             #[cfg(not(target_arch = "x86_64"))]

@@ -975,6 +975,20 @@ pub(crate) mod tests {
         }
     }
 
+    /// Singular configurations (the wrist straight, the elbow stretched, all zeros: the first case
+    /// proptest once found, while the test still required the lanes to take every pose) give the same
+    /// answer, whichever solver takes them.
+    #[test]
+    fn singular_configurations_agree() {
+        let half = core::f64::consts::FRAC_PI_2;
+        for q in [[0.0; 6], [0.3, -1.0, 0.0, 0.5, 0.0, 0.2], [0.1, -half, 0.0, -half, 1.0, 0.0]] {
+            let q = SVector::from(q);
+            for arm in [kin_robots::ur5::<f64>(), kin_robots::puma560::<f64>()] {
+                agree(&arm, &q, &q).unwrap();
+            }
+        }
+    }
+
     /// The comparison above is not two runs of the scalar solver: the lanes take (nearly) every
     /// pose of the UR5 and the Puma 560, and every tip position of the excavator, from random
     /// configurations (the scalar solver only the
