@@ -13,11 +13,11 @@ mod joint;
 mod kinematics;
 mod lanes;
 mod random;
-mod trig;
 #[cfg(feature = "serde")]
 pub mod robot_file;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
+mod trig;
 
 pub use batch::batch_instruction_set;
 pub use chain::Chain;
@@ -25,8 +25,8 @@ pub use chain::Chain;
 pub use dyn_chain::{DynChain, MAX_DOF};
 pub use error::KinError;
 pub use joint::{Dh, Joint, JointKind, Limits};
-pub use trig::sin_cos;
 pub use random::SplitMix64;
+pub use trig::sin_cos;
 
 /// The nalgebra version kin-core is built on, re-exported so users name the same types.
 pub use nalgebra;
