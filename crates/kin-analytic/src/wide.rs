@@ -975,6 +975,61 @@ pub(crate) mod tests {
         }
     }
 
+    /// The lanes' arctangent is the scalar one's (within 3 ulp of the C library's, on random and
+    /// boundary directions), and flags the special directions instead of answering them.
+    #[test]
+    fn the_lanes_arctangent_follows_the_library() {
+        let Some(simd) = super::V3::try_new() else { return };
+        struct Job(super::V3);
+        impl pulp::NullaryFnOnce for Job {
+            type Output = ();
+            #[inline(always)]
+            fn call(self) {
+                let x = super::X(self.0);
+                let mut rng = kin_core::SplitMix64::new(3);
+                for k in 0..50_000 {
+                    let mut next = || rng.next_f64() * 2.0 - 1.0;
+                    let scale = 10f64.powf(next() * 20.0);
+                    // Random directions, and ratios on the table's boundaries (k / 16).
+                    let (y, xx) = if k % 2 == 0 {
+                        (next() * scale, next() * scale)
+                    } else {
+                        ((k % 17) as f64 / 16.0 + next() * 1e-12, 1.0)
+                    };
+                    let (ys, xs) = ([y, -y, y, -y], [xx, xx, -xx, -xx]);
+                    let mut bad = x.mask([false; 4]);
+                    let t = super::lanes(x.atan2(
+                        super::f64x4(ys[0], ys[1], ys[2], ys[3]),
+                        super::f64x4(xs[0], xs[1], xs[2], xs[3]),
+                        &mut bad,
+                    ));
+                    for l in 0..4 {
+                        let want = ys[l].atan2(xs[l]);
+                        if super::bits(bad)[l] {
+                            assert!(crate::arctan::special(ys[l], xs[l]));
+                            continue;
+                        }
+                        assert!(
+                            (t[l] - want).abs() <= 3.0 * f64::EPSILON * want.abs(),
+                            "{} {}: {} vs {want}",
+                            ys[l],
+                            xs[l],
+                            t[l]
+                        );
+                    }
+                }
+                let mut bad = x.mask([false; 4]);
+                let _ = x.atan2(
+                    super::f64x4(0.0, 1.0, f64::NAN, 1.0),
+                    super::f64x4(1.0, 0.0, 1.0, f64::INFINITY),
+                    &mut bad,
+                );
+                assert_eq!(super::bits(bad), [true; 4]);
+            }
+        }
+        simd.vectorize(Job(simd));
+    }
+
     /// Singular configurations (the wrist straight, the elbow stretched, all zeros: the first case
     /// proptest once found, while the test still required the lanes to take every pose) give the same
     /// answer, whichever solver takes them.
