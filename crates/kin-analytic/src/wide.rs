@@ -488,20 +488,26 @@ impl X {
         }
     }
 
+    /// `Sp4::new(h, k, u)` on every lane: the sinusoid `r cos(theta - phi)` (`r`, `1 / r`, `phi`),
+    /// the offset and the scale; `bad` gains the lanes whose sinusoid needs the scaled path.
+    #[inline(always)]
+    fn sp4_parts(self, h: V, k: V, u: V, bad: &mut M) -> (F, F, R, F, F) {
+        let ku = self.dot(k, u);
+        let up = self.vsub(u, self.vscale(k, ku));
+        let scale = self.sqrt(self.mul(self.dot(h, h), self.dot(u, u)));
+        let (a, b) = (self.dot(h, up), self.dot(h, self.cross(k, u)));
+        let phi = self.of_xy(a, b, bad);
+        let r = self.sqrt(self.add(self.mul(a, a), self.mul(b, b)));
+        (r, self.div(self.k(1.0), r), phi, self.mul(self.dot(h, k), ku), scale)
+    }
+
     /// `Sp4::new(h, k, u)` of two problems at once (lanes 0 and 1), as scalar subproblems, and for
     /// each whether its sinusoid needs the scaled path (then the value is not to be used).
     #[inline(always)]
     fn sp4_new(self, one: [Vector3<f64>; 3], two: [Vector3<f64>; 3]) -> [(Sp4<f64>, bool); 2] {
         let (h, k, u) = (pack(&one[0], &two[0]), pack(&one[1], &two[1]), pack(&one[2], &two[2]));
-        let ku = self.dot(k, u);
-        let up = self.vsub(u, self.vscale(k, ku));
-        let scale = self.sqrt(self.mul(self.dot(h, h), self.dot(u, u)));
-        let (a, b) = (self.dot(h, up), self.dot(h, self.cross(k, u)));
         let mut flags = self.mask([false; 4]);
-        let phi = self.of_xy(a, b, &mut flags);
-        let r = self.sqrt(self.add(self.mul(a, a), self.mul(b, b)));
-        let inv_r = self.div(self.k(1.0), r);
-        let offset = self.mul(self.dot(h, k), ku);
+        let (r, inv_r, phi, offset, scale) = self.sp4_parts(h, k, u, &mut flags);
         let (r, inv_r, offset, scale, flags) = (lanes(r), lanes(inv_r), lanes(offset), lanes(scale), bits(flags));
         let (t, c, s) = (lanes(phi.t), lanes(phi.c), lanes(phi.s));
         let sp4 = |i: usize| {
@@ -515,16 +521,9 @@ impl X {
     /// `Sp4::new(h, k, u).solve(d, slack)`).
     #[inline(always)]
     fn sp4_l(self, h: &Vector3<f64>, k: &Vector3<f64>, u: V, d: f64, slack: f64, bad: &mut M) -> Pair {
-        let (hh, kk) = (self.v(h), self.v(k));
-        let ku = self.dot(kk, u);
-        let up = self.vsub(u, self.vscale(kk, ku));
-        let scale = self.sqrt(self.mul(self.k(h.norm_squared()), self.dot(u, u)));
-        let (a, b) = (self.dot(hh, up), self.dot(hh, self.cross(kk, u)));
-        let phi = self.of_xy(a, b, bad);
-        let r = self.sqrt(self.add(self.mul(a, a), self.mul(b, b)));
-        let offset = self.mul(self.k(h.dot(k)), ku);
-        let dd = self.k(d);
-        self.wave_l(r, self.div(self.k(1.0), r), &phi, self.sub(dd, offset), self.add(scale, self.abs(dd)), slack, bad)
+        let (r, inv_r, phi, offset, scale) = self.sp4_parts(self.v(h), self.v(k), u, bad);
+        let d = self.k(d);
+        self.wave_l(r, inv_r, &phi, self.sub(d, offset), self.add(scale, self.abs(d)), slack, bad)
     }
 
     /// `win.nearest(t, seed)` on every lane (as `Window::nearest`): the values and where one exists;
