@@ -561,6 +561,38 @@ impl X {
         let (t, ok) = self.nearest(w, r.t, seed, bad);
         (R { t, ..*r }, ok)
     }
+
+    /// The first level's (at most 2) roots in lanes: root `i` in lanes `i` and `i + 2`; and the lanes
+    /// where it exists.
+    #[inline(always)]
+    fn first(self, roots: &Roots<f64>) -> (R, M) {
+        let (a, b) = (roots.v[0], if roots.n > 1 { roots.v[1] } else { roots.v[0] });
+        let r = R { t: f64x4(a.t, b.t, a.t, b.t), c: f64x4(a.c, b.c, a.c, b.c), s: f64x4(a.s, b.s, a.s, b.s) };
+        (r, self.mask([roots.n > 0, roots.n > 1, roots.n > 0, roots.n > 1]))
+    }
+
+    /// The second level: lanes 0 and 1 take their pair's first root, lanes 2 and 3 its second; and the
+    /// lanes where it exists.
+    #[inline(always)]
+    fn second(self, pair: &Pair) -> (R, M) {
+        let second = self.mask([false, false, true, true]);
+        let r = R {
+            t: self.sel(second, pair.minus.t, pair.plus.t),
+            c: self.sel(second, pair.minus.c, pair.plus.c),
+            s: self.sel(second, pair.minus.s, pair.plus.s),
+        };
+        (r, self.sel_m(second, pair.two, pair.one))
+    }
+
+    #[inline(always)]
+    fn rsel(self, m: M, a: &R, b: &R) -> R {
+        R { t: self.sel(m, a.t, b.t), c: self.sel(m, a.c, b.c), s: self.sel(m, a.s, b.s) }
+    }
+
+    #[inline(always)]
+    fn sel_m(self, m: M, a: M, b: M) -> M {
+        self.or(self.and(m, a), self.and(self.not(m), b))
+    }
 }
 
 /// Both roots of a subproblem 4 in lanes.
@@ -611,8 +643,7 @@ fn parallel_lanes(x: X, pa: &Parallel<f64>, q1s: &Roots<f64>, job: Job<'_>) -> O
     // As in the scalar solver: q5 again from subproblem 1 where its cosine was steep.
     let q5 = if x.any(x.and(live2, q5s.steep)) {
         let (cx, cy) = x.sp1_xy(&h5, x.rotate(&h6, &q6, gh), x.v(&h), &mut bad);
-        let again = x.of_xy(cx, cy, &mut bad);
-        R { t: x.sel(q5s.steep, again.t, q5.t), c: x.sel(q5s.steep, again.c, q5.c), s: x.sel(q5s.steep, again.s, q5.s) }
+        x.rsel(q5s.steep, &x.of_xy(cx, cy, &mut bad), &q5)
     } else {
         q5
     };
@@ -667,35 +698,6 @@ fn parallel_lanes(x: X, pa: &Parallel<f64>, q1s: &Roots<f64>, job: Job<'_>) -> O
         }
     }
     Some(tight)
-}
-
-impl X {
-    /// The first level's (at most 2) roots in lanes: root `i` in lanes `i` and `i + 2`; and the lanes
-    /// where it exists.
-    #[inline(always)]
-    fn first(self, roots: &Roots<f64>) -> (R, M) {
-        let (a, b) = (roots.v[0], if roots.n > 1 { roots.v[1] } else { roots.v[0] });
-        let r = R { t: f64x4(a.t, b.t, a.t, b.t), c: f64x4(a.c, b.c, a.c, b.c), s: f64x4(a.s, b.s, a.s, b.s) };
-        (r, self.mask([roots.n > 0, roots.n > 1, roots.n > 0, roots.n > 1]))
-    }
-
-    /// The second level: lanes 0 and 1 take their pair's first root, lanes 2 and 3 its second; and the
-    /// lanes where it exists.
-    #[inline(always)]
-    fn second(self, pair: &Pair) -> (R, M) {
-        let second = self.mask([false, false, true, true]);
-        let r = R {
-            t: self.sel(second, pair.minus.t, pair.plus.t),
-            c: self.sel(second, pair.minus.c, pair.plus.c),
-            s: self.sel(second, pair.minus.s, pair.plus.s),
-        };
-        (r, self.sel_m(second, pair.two, pair.one))
-    }
-
-    #[inline(always)]
-    fn rsel(self, m: M, a: &R, b: &R) -> R {
-        R { t: self.sel(m, a.t, b.t), c: self.sel(m, a.c, b.c), s: self.sel(m, a.s, b.s) }
-    }
 }
 
 /// The spherical wrist on lanes (see `model::solve6` and the `SecondParallelThird` case of
@@ -861,13 +863,6 @@ fn position_lanes(
             Some(Some(Position { q: [q1, q2, q3], exist, live: x.and(x.and(live1, exist), x.and(ok1, ok2)) }))
         }
         _ => None,
-    }
-}
-
-impl X {
-    #[inline(always)]
-    fn sel_m(self, m: M, a: M, b: M) -> M {
-        self.or(self.and(m, a), self.and(self.not(m), b))
     }
 }
 
