@@ -8,9 +8,10 @@ use crate::lanes::{self, LaneFloat};
 ///
 /// For `f64` and `f32`: the batch lanes' polynomials (fdlibm's and Cephes' minimax approximations
 /// after a three-part reduction by `pi/2`) on one lane of plain scalar code, within 2 ulp of the C
-/// library's `sin_cos` and about a third of its cost (which also saves and restores the rounding
-/// mode on every call). Arguments beyond 1e5 in magnitude and non-finite ones go to the library
-/// (NaN and infinities give NaN). Other types (dual numbers) use their own `sin_cos`.
+/// library's `sin_cos`, which also saves and restores the rounding mode on every call (forward
+/// kinematics in f64 is 1.4-1.8x faster with this one; docs/benchmarks.md). Arguments beyond 1e5 in
+/// magnitude and non-finite ones go to the library (NaN and infinities give NaN). Other types (dual
+/// numbers) use their own `sin_cos`.
 ///
 /// ```
 /// let (s, c) = kin_core::sin_cos(0.5f64);
