@@ -539,7 +539,7 @@ pub(crate) fn solve6<T: RealField + Copy>(
             // the branches side by side (the same arithmetic); else, or for a rare case there, branch
             // by branch.
             #[cfg(target_arch = "x86_64")]
-            let wide = crate::wide::wrist(wr, &pr.tool_p, &rt, &p, &seed, win, sl, out);
+            let wide = crate::wide::pose(pr, None, &rt, &p, &seed, win, sl, out);
             #[cfg(not(target_arch = "x86_64"))]
             let wide: Option<bool> = None;
             tight |= wide == Some(true);
@@ -594,11 +594,7 @@ pub(crate) fn solve6<T: RealField + Copy>(
             // f64 on AVX2: the branches side by side (the same arithmetic); else, or for a rare case
             // there, branch by branch.
             #[cfg(target_arch = "x86_64")]
-            let wide = if q1s.n > 0 {
-                crate::wide::parallel(pa, &pr.tool_p, &rt, &p, &seed, win, sl, &q1s, out)
-            } else {
-                None
-            };
+            let wide = if q1s.n > 0 { crate::wide::pose(pr, Some(&q1s), &rt, &p, &seed, win, sl, out) } else { None };
             #[cfg(not(target_arch = "x86_64"))]
             let wide: Option<bool> = None;
             tight |= wide == Some(true);

@@ -27,7 +27,7 @@ use nalgebra::{Matrix3, RealField, Vector3};
 use pulp::x86::V3;
 use pulp::{f64x4, m64x4};
 
-use crate::model::{Buf, Parallel, Position3, PositionCase, Wrist};
+use crate::model::{Buf, Parallel, Pose6, Position3, PositionCase, Prepared6, Wrist};
 use crate::subproblems::{Root, Roots, Sp3, Sp4, Wave, near, or_seed, rounding_slack, tiny};
 use crate::turns::Window;
 
@@ -64,30 +64,15 @@ fn run<J: pulp::NullaryFnOnce<Output = Option<bool>>>(simd: V3, job: J) -> Optio
     done
 }
 
-/// The three-parallel-axes family's branches under `q1`'s roots `q1s`, from `model::solve6`'s
-/// data: the solutions written to `out` and whether a root was near a double root, or `None`
-/// (nothing written) for another `T`, a CPU without AVX2 or a rare case.
+/// The pose problem `pr` on lanes, from `model::solve6`'s data: three parallel axes under `q1`'s
+/// roots `q1s` (given), or a spherical wrist whose position part has two revolute axes meeting or
+/// parallel (`q1s` not given). The solutions are written to `out` and the answer is whether a root
+/// was near a double root, or `None` (nothing written) for another family or `T`, a CPU without
+/// AVX2, or a rare case.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn parallel<T: RealField + Copy>(
-    pa: &Parallel<T>,
-    tool_p: &Vector3<T>,
-    rt: &Matrix3<T>,
-    p: &Vector3<T>,
-    seed: &[T; 6],
-    win: &[Window<T>; 6],
-    slack: T,
-    q1s: &Roots<T>,
-    out: &mut Buf<[T; 6], 8>,
-) -> Option<bool> {
-    pose(Family::Parallel(cast(pa)?, cast(q1s)?), tool_p, rt, p, seed, win, slack, out)
-}
-
-/// The spherical wrist whose position part has two revolute axes meeting or parallel, from
-/// `model::solve6`'s data: as [`parallel`].
-#[allow(clippy::too_many_arguments)]
-pub(crate) fn wrist<T: RealField + Copy>(
-    wr: &Wrist<T>,
-    tool_p: &Vector3<T>,
+pub(crate) fn pose<T: RealField + Copy>(
+    pr: &Prepared6<T>,
+    q1s: Option<&Roots<T>>,
     rt: &Matrix3<T>,
     p: &Vector3<T>,
     seed: &[T; 6],
@@ -95,27 +80,14 @@ pub(crate) fn wrist<T: RealField + Copy>(
     slack: T,
     out: &mut Buf<[T; 6], 8>,
 ) -> Option<bool> {
-    if !on_lanes(&wr.position) {
-        return None;
-    }
-    pose(Family::Wrist(cast(wr)?), tool_p, rt, p, seed, win, slack, out)
-}
-
-/// A pose family's lanes on `model::solve6`'s data.
-#[allow(clippy::too_many_arguments)]
-fn pose<T: RealField + Copy>(
-    family: Family<'_>,
-    tool_p: &Vector3<T>,
-    rt: &Matrix3<T>,
-    p: &Vector3<T>,
-    seed: &[T; 6],
-    win: &[Window<T>; 6],
-    slack: T,
-    out: &mut Buf<[T; 6], 8>,
-) -> Option<bool> {
+    let family = match (&pr.family, q1s) {
+        (Pose6::Parallel(pa), Some(q1s)) => Family::Parallel(cast(pa)?, cast(q1s)?),
+        (Pose6::Wrist(wr), None) if on_lanes(&wr.position) => Family::Wrist(cast(wr)?),
+        _ => return None,
+    };
     let job = Job {
         family,
-        tool_p: cast(tool_p)?,
+        tool_p: cast(&pr.tool_p)?,
         rt: cast(rt)?,
         p: cast(p)?,
         seed: cast(seed)?,
@@ -134,7 +106,7 @@ enum Family<'a> {
 }
 
 /// A 3-joint position problem whose first two axes meet or second and third are parallel (all
-/// revolute), from `model::solve_position`'s data: as [`parallel`], for `M_1 M_2 M_3 x = p`.
+/// revolute), from `model::solve_position`'s data: as [`pose`], for `M_1 M_2 M_3 x = p`.
 pub(crate) fn position<T: RealField + Copy>(
     pr: &Position3<T>,
     x: &Vector3<T>,

@@ -4,7 +4,8 @@ use nalgebra::RealField;
 
 use crate::lanes::{self, LaneFloat};
 
-/// `(sin v, cos v)` as kin's forward kinematics computes them, for any scalar type.
+/// `(sin v, cos v)` of an angle `v` in radians, as kin's forward kinematics computes them, for any
+/// scalar type.
 ///
 /// For `f64` and `f32`: the batch lanes' polynomials (fdlibm's and Cephes' minimax approximations
 /// after a three-part reduction by `pi/2`) on one lane of plain scalar code, within 2 ulp of the C
