@@ -24,16 +24,16 @@ fn sigma_min<const N: usize>(chain: &Chain<f64, N>, solver: &Analytic<f64, N>, q
     nalgebra::SMatrix::<f64, 6, 6>::from_fn(|r, c| j[(r, free[c])]).singular_values().min()
 }
 
-/// The laws of `solve_all` at `q`; returns the number of solutions. `conditioned`: `q` must be among
-/// the solutions only where the Jacobian's smallest singular value exceeds it (nearly special chains
-/// near a singularity may lose a branch; exact chains pass 0).
+/// The laws of `solve_all` at `q`; returns whether `q`'s membership was checked. `conditioned`: `q`
+/// must be among the solutions only where the Jacobian's smallest singular value exceeds it (nearly
+/// special chains near a singularity may lose a branch; exact chains pass 0).
 fn check_pose<const N: usize>(
     chain: &Chain<f64, N>,
     solver: &Analytic<f64, N>,
     q: &SVector<f64, N>,
     bound: usize,
     conditioned: f64,
-) -> Result<usize, TestCaseError> {
+) -> Result<bool, TestCaseError> {
     let pose = chain.fk(q);
     let all = solver.solve_all(&pose, q);
     prop_assert!(all.len() <= bound, "{} solutions, bound {bound}", all.len());
@@ -49,21 +49,21 @@ fn check_pose<const N: usize>(
         prop_assert!(chain.within_limits(s), "{s:?} outside the limits");
     }
     if conditioned > 0.0 && sigma_min(chain, solver, q) <= conditioned {
-        return Ok(all.len());
+        return Ok(false);
     }
     let nearest = all.iter().map(|s| (s - q).amax()).fold(f64::INFINITY, f64::min);
     prop_assert!(nearest < qtol, "q = {q:?} not among {} solutions (nearest {nearest})", all.len());
-    Ok(all.len())
+    Ok(true)
 }
 
 /// The laws of `solve_position_all` at `q` (`conditioned` as for [`check_pose`], on the 3 free joints'
-/// position Jacobian).
+/// position Jacobian); returns whether `q`'s membership was checked.
 fn check_position<const N: usize>(
     chain: &Chain<f64, N>,
     solver: &Analytic<f64, N>,
     q: &SVector<f64, N>,
     conditioned: f64,
-) -> Result<(), TestCaseError> {
+) -> Result<bool, TestCaseError> {
     let p = Point3::from(chain.fk(q).translation.vector);
     let all = solver.solve_position_all(&p, q);
     prop_assert!(all.len() <= 4);
@@ -76,11 +76,11 @@ fn check_position<const N: usize>(
     let j = chain.jacobian(q);
     let sigma = nalgebra::SMatrix::<f64, 3, 3>::from_fn(|r, c| j[(r, free[c])]).singular_values().min();
     if sigma <= conditioned {
-        return Ok(());
+        return Ok(false);
     }
     let nearest = all.iter().map(|s| (s - q).amax()).fold(f64::INFINITY, f64::min);
     prop_assert!(nearest < 1e-9, "q = {q:?} not among {} solutions (nearest {nearest})", all.len());
-    Ok(())
+    Ok(true)
 }
 
 fn urdf<const N: usize>(file: &str, base: &str, tip: &str) -> Chain<f64, N> {
@@ -162,36 +162,67 @@ pose_property!(kinova_j2s6s200_from_urdf, kinova_urdf(), 6, Family::SphericalWri
 pose_property!(z1_from_urdf, z1_urdf(), 6, Family::ThreeParallel);
 
 // Perturbed copies: every a, alpha and d moved by up to 1e-3 (a calibrated or imported chain), solved
-// on the nearest exact family member and polished on the true chain.
+// on the nearest exact family member and polished on the true chain. Perturbations of 1e-3 move
+// singularities by about as much: away from them (the free joints' Jacobian's smallest singular value
+// above 1e-2), q must be found. So that this law cannot quietly become vacuous, each test counts the
+// cases it checked q's membership on and asserts a minimum, about four standard deviations below
+// what runs check. Of 207 cases (200 and this file's regressions), runs skipped about: Panda 50, UR5
+// 27, Puma 560 20, Kinova 16, Z1 16, Stanford 8, excavator 1 (docs/analytic.md).
+
+/// 200 proptest cases of `case` (a configuration and a perturbation salt), as `proptest!` runs them
+/// (its seeding, after this file's regressions); returns how many checked q's membership and how many
+/// ran.
+fn perturbed_cases<const N: usize>(
+    chain: &Chain<f64, N>,
+    case: impl Fn(&SVector<f64, N>, u64) -> Result<bool, TestCaseError>,
+) -> (usize, usize) {
+    let (checked, ran) = (std::cell::Cell::new(0usize), std::cell::Cell::new(0usize));
+    let settings = ProptestConfig { cases: 200, source_file: Some(file!()), ..ProptestConfig::default() };
+    let mut runner = proptest::test_runner::TestRunner::new(settings);
+    let result = runner.run(&(config(chain), 0u64..1_000_000), |(q, salt)| {
+        ran.set(ran.get() + 1);
+        if case(&q, salt)? {
+            checked.set(checked.get() + 1);
+        }
+        Ok(())
+    });
+    if let Err(e) = result {
+        panic!("{e}");
+    }
+    (checked.get(), ran.get())
+}
+
 macro_rules! perturbed_property {
-    ($name:ident, $chain:expr, $n:literal) => {
-        proptest! {
-            #![proptest_config(ProptestConfig::with_cases(200))]
-            #[test]
-            fn $name(q in config::<$n>(&$chain), salt in 0u64..1_000_000) {
-                let chain: Chain<f64, $n> = perturbed(&$chain, 1e-3, salt);
+    ($name:ident, $chain:expr, $n:literal, $min:expr) => {
+        #[test]
+        fn $name() {
+            let exact: Chain<f64, $n> = $chain;
+            let (checked, ran) = perturbed_cases(&exact, |q, salt| {
+                let chain = perturbed(&exact, 1e-3, salt);
                 let solver = Analytic::new(&chain).unwrap();
-                // Perturbations of 1e-3 move singularities by about as much: away from them (the
-                // free joints' Jacobian's smallest singular value above 1e-2), q must be found.
-                check_pose(&chain, &solver, &q, 8, 1e-2)?;
-            }
+                check_pose(&chain, &solver, q, 8, 1e-2)
+            });
+            eprintln!("{}: q's membership checked on {checked} of {ran} cases", stringify!($name));
+            assert!(checked >= $min, "q's membership checked on only {checked} of {ran} cases (minimum {})", $min);
         }
     };
 }
 
-perturbed_property!(puma560_perturbed, kin_robots::puma560(), 6);
-perturbed_property!(stanford_perturbed, kin_robots::stanford(), 6);
-perturbed_property!(ur5_perturbed, kin_robots::ur5(), 6);
-perturbed_property!(panda_perturbed, kin_robots::panda(), 7);
-perturbed_property!(kinova_perturbed, kinova_urdf(), 6);
-perturbed_property!(z1_perturbed, z1_urdf(), 6);
+perturbed_property!(puma560_perturbed, kin_robots::puma560(), 6, 165);
+perturbed_property!(stanford_perturbed, kin_robots::stanford(), 6, 185);
+perturbed_property!(ur5_perturbed, kin_robots::ur5(), 6, 160);
+perturbed_property!(panda_perturbed, kin_robots::panda(), 7, 130);
+perturbed_property!(kinova_perturbed, kinova_urdf(), 6, 170);
+perturbed_property!(z1_perturbed, z1_urdf(), 6, 170);
 
-proptest! {
-    #![proptest_config(ProptestConfig::with_cases(200))]
-    #[test]
-    fn excavator_perturbed(q in config::<4>(&kin_robots::excavator()), salt in 0u64..1_000_000) {
-        let chain = perturbed(&kin_robots::excavator::<f64>(), 1e-3, salt);
+#[test]
+fn excavator_perturbed() {
+    let exact = kin_robots::excavator::<f64>();
+    let (checked, ran) = perturbed_cases(&exact, |q, salt| {
+        let chain = perturbed(&exact, 1e-3, salt);
         let solver = Analytic::new(&chain).unwrap();
-        check_position(&chain, &solver, &q, 1e-2)?;
-    }
+        check_position(&chain, &solver, q, 1e-2)
+    });
+    eprintln!("excavator_perturbed: q's membership checked on {checked} of {ran} cases");
+    assert!(checked >= 195, "q's membership checked on only {checked} of {ran} cases (minimum 195)");
 }
