@@ -3,12 +3,13 @@
 //!
 //! The law: for every stored target, `solve_all` (or `solve_position_all` for the 3-joint arms) on
 //! the chain with continuous limits returns exactly EAIK's exact (not least-squares) solutions,
-//! modulo 2π, each to 1e-9: none extra, none missing. A disagreement fails the test, each reported
-//! with forward kinematics' verdict (kin-core's, which every stored pose is checked against first):
-//! whether the solution one side lacks meets the target. On the committed data there is none: kin and
-//! EAIK agree on all 3300 targets and 15718 solutions.
+//! modulo 2π, each to 1e-9: none extra, none missing. Forward kinematics (kin-core's, which every
+//! stored pose is checked against first) judges a disagreement: whether the solution one side lacks
+//! meets the target, and how closely. Every disagreement must be one of [`KNOWN`], each explained
+//! there with its verdict, and every known one must still occur; anything else fails the test.
 //!
-//! The data: the UR5, the Puma 560 and the ABB IRB 2400 (an OPW arm) with 300 targets each, and 100
+//! The data: the UR5, the Puma 560, the ABB IRB 2400 (an OPW arm) and the Panda (joint 7 fixed at the
+//! generating value in EAIK, as kin locks it at the seed's) with 300 targets each, and 100
 //! random arms of each family `Analytic` claims (spherical wrist and spherical shoulder, 25 arms for
 //! each of the four position cases of the position part; three parallel axes, forward and reversed;
 //! and 100 3-joint position arms of each of the four position cases), 3 targets each. Every target
@@ -27,6 +28,20 @@ const SAME: f64 = 1e-9;
 
 /// A solution meets its target if forward kinematics reaches it to this (metres and radians).
 const MEETS: f64 = 1e-9;
+
+/// The disagreements on the committed data, by arm and target index: each one the same branches
+/// computed apart along an ill-conditioned direction (see [`Difference::ill_conditioned`]), kin's
+/// solution the more accurate.
+///
+/// - `panda` target 39: the spherical shoulder near its singularity, q2 = -7.7e-5 (axes 1 and 3
+///   nearly aligned), so only q1 + q3 is well determined and q1 - q3 only to about eps / |sin q2|.
+///   On two branches kin and EAIK differ by 5.4e-9 in q1 and q3 (everything else to 1e-12); kin's
+///   solutions meet the pose to 4e-16 m and rad, EAIK's to 1.6e-13 m and 1e-12 rad (the generating
+///   q itself is 9e-9 from kin's, 4e-9 from EAIK's). Same solution sets; kin is the more accurate.
+const KNOWN: &[(&str, usize)] = &[("panda", 39)];
+
+/// Unmatched solutions within this of each other (radians) may be one solution computed apart.
+const APART: f64 = 1e-7;
 
 struct Target {
     values: Vec<f64>,
@@ -111,12 +126,18 @@ fn continuous<const N: usize>(chain: &Chain<f64, N>) -> Chain<f64, N> {
 
 /// A 6-joint arm: kin_robots' own chain for the UR5 and the Puma 560 (the stored table is then only
 /// what EAIK was given), else the stored table; continuous limits.
-fn pose_chain(arm: &Arm) -> Chain<f64, 6> {
+fn chain6(arm: &Arm) -> Chain<f64, 6> {
     continuous(&match arm.name.as_str() {
         "ur5" => kin_robots::ur5(),
         "puma560" => kin_robots::puma560(),
         _ => chain(arm),
     })
+}
+
+/// The Panda, kin_robots' own chain, continuous limits (the only 7-joint arm).
+fn chain7(arm: &Arm) -> Chain<f64, 7> {
+    assert_eq!(arm.name, "panda");
+    continuous(&kin_robots::panda())
 }
 
 fn wrap(x: f64) -> f64 {
@@ -128,29 +149,50 @@ fn distance(a: &[f64], b: &[f64]) -> f64 {
 }
 
 /// What one target's comparison found: kin's solutions EAIK lacks and EAIK's kin lacks, each with
-/// whether it meets the target.
+/// how far its forward kinematics misses the target (the larger of metres and radians).
 #[derive(Debug, Default)]
 struct Difference {
-    extra: Vec<(Vec<f64>, bool)>,
-    missing: Vec<(Vec<f64>, bool)>,
+    extra: Vec<(Vec<f64>, f64)>,
+    missing: Vec<(Vec<f64>, f64)>,
 }
 
-fn compare(kin: &[Vec<f64>], eaik: &[Vec<f64>], meets: impl Fn(&[f64]) -> bool) -> Difference {
-    let unmatched = |a: &[Vec<f64>], b: &[Vec<f64>]| -> Vec<(Vec<f64>, bool)> {
-        a.iter().filter(|x| !b.iter().any(|y| distance(x, y) < SAME)).map(|x| (x.clone(), meets(x))).collect()
+impl Difference {
+    /// Whether every unmatched solution of each side is within [`APART`] of one of the other's, both
+    /// meet the target, and kin's misses by no more than EAIK's: one solution set, computed apart
+    /// along a direction the pose barely constrains (near a singularity), kin's the more accurate.
+    fn ill_conditioned(&self) -> bool {
+        let paired = |a: &[(Vec<f64>, f64)], b: &[(Vec<f64>, f64)]| {
+            a.iter().all(|(x, _)| b.iter().any(|(y, _)| distance(x, y) < APART))
+        };
+        let kin_better = self.extra.iter().all(|(x, miss)| {
+            *miss < MEETS && self.missing.iter().all(|(y, theirs)| distance(x, y) >= APART || miss <= theirs)
+        });
+        paired(&self.extra, &self.missing)
+            && paired(&self.missing, &self.extra)
+            && kin_better
+            && self.missing.iter().all(|(_, miss)| *miss < MEETS)
+    }
+}
+
+fn compare(kin: &[Vec<f64>], eaik: &[Vec<f64>], miss: impl Fn(&[f64]) -> f64) -> Difference {
+    let unmatched = |a: &[Vec<f64>], b: &[Vec<f64>]| -> Vec<(Vec<f64>, f64)> {
+        a.iter().filter(|x| !b.iter().any(|y| distance(x, y) < SAME)).map(|x| (x.clone(), miss(x))).collect()
     };
     Difference { extra: unmatched(kin, eaik), missing: unmatched(eaik, kin) }
 }
 
 /// Every target of `arm`: the data's pose is kin's forward kinematics at the generating q (the DH to
 /// product-of-exponentials conversion is exact), and kin's solutions against EAIK's.
-fn check_pose_arm(arm: &Arm, found: &mut Vec<(String, usize, Difference)>) -> usize {
-    let chain = pose_chain(arm);
+fn check_pose_arm<const N: usize>(
+    arm: &Arm,
+    chain: Chain<f64, N>,
+    found: &mut Vec<(String, usize, Difference)>,
+) -> usize {
     let solver = Analytic::new(&chain).unwrap_or_else(|e| panic!("{}: {e:?}", arm.name));
     let mut solutions = 0;
     for (k, t) in arm.targets.iter().enumerate() {
         let pose = iso(&t.values[..9], &t.values[9..12]);
-        let q = SVector::<f64, 6>::from_column_slice(&t.q);
+        let q = SVector::<f64, N>::from_column_slice(&t.q);
         let reached = chain.fk(&q);
         assert!(
             (reached.translation.vector - pose.translation.vector).norm() < 1e-12
@@ -159,13 +201,12 @@ fn check_pose_arm(arm: &Arm, found: &mut Vec<(String, usize, Difference)>) -> us
             arm.name
         );
         let all: Vec<Vec<f64>> = solver.solve_all(&pose, &q).iter().map(|s| s.as_slice().to_vec()).collect();
-        let meets = |s: &[f64]| {
-            let r = chain.fk(&SVector::<f64, 6>::from_column_slice(s));
-            (r.translation.vector - pose.translation.vector).norm() < MEETS
-                && r.rotation.angle_to(&pose.rotation) < MEETS
+        let miss = |s: &[f64]| {
+            let r = chain.fk(&SVector::<f64, N>::from_column_slice(s));
+            (r.translation.vector - pose.translation.vector).norm().max(r.rotation.angle_to(&pose.rotation))
         };
         solutions += all.len();
-        let d = compare(&all, &t.solutions, meets);
+        let d = compare(&all, &t.solutions, miss);
         if !d.extra.is_empty() || !d.missing.is_empty() {
             found.push((arm.name.clone(), k, d));
         }
@@ -187,12 +228,10 @@ fn check_position_arm(arm: &Arm, found: &mut Vec<(String, usize, Difference)>) -
             arm.name
         );
         let all: Vec<Vec<f64>> = solver.solve_position_all(&point, &q).iter().map(|s| s.as_slice().to_vec()).collect();
-        let meets = |s: &[f64]| {
-            let r = chain.fk(&SVector::<f64, 3>::from_column_slice(s)).translation.vector;
-            (r - point.coords).norm() < MEETS
-        };
+        let miss =
+            |s: &[f64]| (chain.fk(&SVector::<f64, 3>::from_column_slice(s)).translation.vector - point.coords).norm();
         solutions += all.len();
-        let d = compare(&all, &t.solutions, meets);
+        let d = compare(&all, &t.solutions, miss);
         if !d.extra.is_empty() || !d.missing.is_empty() {
             found.push((arm.name.clone(), k, d));
         }
@@ -207,23 +246,31 @@ fn solve_all_returns_exactly_eaiks_solutions() {
     let (mut targets, mut solutions) = (0, 0);
     for arm in &arms {
         targets += arm.targets.len();
-        solutions += if arm.position { check_position_arm(arm, &mut found) } else { check_pose_arm(arm, &mut found) };
+        solutions += match (arm.position, arm.rows.len()) {
+            (true, _) => check_position_arm(arm, &mut found),
+            (false, 7) => check_pose_arm(arm, chain7(arm), &mut found),
+            _ => check_pose_arm(arm, chain6(arm), &mut found),
+        };
     }
-    // The data's extent (so the law cannot become vacuous): 3 named arms and 800 random ones.
-    assert_eq!(arms.len(), 3 + 8 * 100);
-    assert!(targets >= 3 * 300 + 800 * 3, "{targets} targets");
+    // The data's extent (so the law cannot become vacuous): 4 named arms and 800 random ones.
+    assert_eq!(arms.len(), 4 + 8 * 100);
+    assert!(targets >= 4 * 300 + 800 * 3, "{targets} targets");
     eprintln!("{targets} targets, {solutions} solutions, {} disagreements", found.len());
     let stored: usize = arms.iter().flat_map(|a| &a.targets).map(|t| t.solutions.len()).sum();
-    assert!(stored >= 15_000, "{stored} stored solutions");
+    assert!(stored >= 17_000, "{stored} stored solutions");
     assert_eq!(solutions, stored, "kin's count differs from EAIK's");
     let report: Vec<String> = found
         .iter()
         .map(|(name, k, d)| {
-            format!(
-                "{name} target {k}: kin's extra (solution, meets the target) {:?}; kin's missing {:?}",
-                d.extra, d.missing
-            )
+            format!("{name} target {k}: kin's extra (solution, miss) {:?}; kin's missing {:?}", d.extra, d.missing)
         })
         .collect();
-    assert!(found.is_empty(), "kin and EAIK disagree:\n{}", report.join("\n"));
+    for (name, k, d) in &found {
+        assert!(
+            KNOWN.contains(&(name.as_str(), *k)) && d.ill_conditioned(),
+            "kin and EAIK disagree beyond the known cases:\n{}",
+            report.join("\n")
+        );
+    }
+    assert_eq!(found.len(), KNOWN.len(), "a known disagreement is gone:\n{}", report.join("\n"));
 }

@@ -16,7 +16,8 @@ Run:  python3 -m venv /tmp/venv-eaik && /tmp/venv-eaik/bin/pip install eaik==1.2
       /tmp/venv-eaik/bin/python generate.py > solutions.txt
 
 Output, one record per line (floats in shortest round-trip form):
-  arm NAME KIND            KIND: pose (6 joints) or position (3 joints)
+  arm NAME KIND            KIND: pose (6 joints, or 7 with joint 7 fixed at the generating value,
+                           as kin locks it at the seed's) or position (3 joints)
   dh a alpha d theta       one line per joint (all revolute)
   tool x y z r00 r01 r02 r10 ... r22
   target POSE... q Q...    POSE: 12 numbers (rotation row-major, then translation; position arms:
@@ -107,10 +108,15 @@ class Arm:
             h = np.vstack([h, wrist.T])
             p = np.vstack([p, np.zeros((3, 3))])
             r6t = np.eye(3)
-        self.h, self.p = h, p
-        self.robot = EAIK.Robot(h.T, p.T, r6t, [], True)
+        self.h, self.p, self.r6t = h, p, r6t
         self.wrist = wrist
+        self.robot = self.eaik(0.0)
         assert self.robot.has_known_decomposition(), (name, self.robot.get_kinematic_family())
+
+    def eaik(self, q7):
+        """EAIK's robot; a 7-joint arm gets its joint 7 fixed at q7 (as kin locks it at the seed's)."""
+        fixed = [(6, float(q7))] if len(self.rows) == 7 else []
+        return EAIK.Robot(self.h.T, self.p.T, self.r6t, fixed, True)
 
     def check_fk(self, rng):
         """EAIK's forward kinematics against the DH one (the conversion is exact)."""
@@ -135,7 +141,8 @@ class Arm:
         else:
             pose = t
             target = np.concatenate([t[:3, :3].reshape(-1), t[:3, 3]])
-        sol = self.robot.calculate_IK(pose)
+        robot = self.eaik(q[6]) if len(self.rows) == 7 else self.robot
+        sol = robot.calculate_IK(pose)
         found, dropped = [], 0
         for qs, ls in zip(sol.Q, sol.is_LS):
             if ls:
@@ -171,7 +178,7 @@ def iso(r=None, p=(0, 0, 0)):
     return t
 
 
-# kin_robots::ur5 and puma560 (crates/kin-robots/src/lib.rs), and the ABB IRB 2400/10 as an OPW arm
+# kin_robots::ur5, puma560 and panda (crates/kin-robots/src/lib.rs; the Panda's flange as its tool), and the ABB IRB 2400/10 as an OPW arm
 # (rs-opw-kinematics' Parameters::irb2400_10: a1 = 0.1, a2 = -0.135, b = 0, c1 = 0.615, c2 = 0.705,
 # c3 = 0.755, c4 = 0.085, joint 3 offset -pi/2) written in modified DH here and checked against the
 # OPW forward kinematics below.
@@ -190,6 +197,15 @@ PUMA = [
     (0.0203, -PI2, 0.4318, 0.0),
     (0.0, PI2, 0.0, 0.0),
     (0.0, -PI2, 0.0, 0.0),
+]
+PANDA = [
+    (0.0, 0.0, 0.333, 0.0),
+    (0.0, -PI2, 0.0, 0.0),
+    (0.0, PI2, 0.316, 0.0),
+    (0.0825, PI2, 0.0, 0.0),
+    (-0.0825, -PI2, 0.384, 0.0),
+    (0.0, PI2, 0.0, 0.0),
+    (0.088, PI2, 0.0, 0.0),
 ]
 OPW = dict(a1=0.100, a2=-0.135, b=0.0, c1=0.615, c2=0.705, c3=0.755, c4=0.085)
 IRB2400 = [
@@ -325,7 +341,12 @@ def main():
     for _ in range(50):
         q = rng.uniform(-math.pi, math.pi, 6)
         assert np.abs(dh_fk(IRB2400, IRB2400_TOOL, q) - opw_fk(q)).max() < 1e-12
-    named = [Arm("ur5", UR5, iso()), Arm("puma560", PUMA, iso()), Arm("irb2400", IRB2400, IRB2400_TOOL)]
+    named = [
+        Arm("ur5", UR5, iso()),
+        Arm("puma560", PUMA, iso()),
+        Arm("irb2400", IRB2400, IRB2400_TOOL),
+        Arm("panda", PANDA, iso(None, (0, 0, 0.107))),
+    ]
     out = []
     stats = {}
     for arm in named + random_arms(rng, 100):
