@@ -161,10 +161,18 @@ fn draw(
         let mut chart = ChartBuilder::on(panel)
             .caption(format!("{caption}; rms {rms:.4} mm"), ("sans-serif", 17))
             .margin(12)
+            // Room for the last pose number, centred on the right edge of the plot.
+            .margin_right(28)
             .x_label_area_size(35)
             .y_label_area_size(60)
             .build_cartesian_2d(0.0..values.len() as f64, 0.0..top)?;
-        chart.configure_mesh().x_desc("test pose").y_desc("error (mm)").disable_x_mesh().draw()?;
+        chart
+            .configure_mesh()
+            .x_desc("test pose")
+            .y_desc("error (mm)")
+            .x_label_formatter(&|x| format!("{x:.0}"))
+            .disable_x_mesh()
+            .draw()?;
         chart.draw_series(
             values
                 .iter()

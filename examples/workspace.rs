@@ -2,7 +2,8 @@
 //! tool positions and manipulability computed with `Chain::fk_and_jacobian_batch` (SIMD lanes, on
 //! every core), and a picture of where the tool can go: the density of tool positions in the vertical
 //! plane through the base (a thin slab about the base frame's x-z plane), each cell coloured by the
-//! mean manipulability of the configurations that reach it, with the robot drawn at its zero pose.
+//! mean manipulability of the configurations that reach it (a colour bar beside it), with the robot
+//! drawn at the middle of its joint ranges.
 //!
 //! `cargo run --release --example workspace -- [ROBOT] [--samples N] [--out DIR]`
 //!
@@ -267,9 +268,66 @@ fn ramp(t: f64) -> RGBColor {
     RGBColor(c(0), c(1), c(2))
 }
 
-/// Draws the map and the robot at its zero pose (link origins projected onto the plane).
+/// The configuration the robot is drawn at: the middle of each joint's range (0 for a continuous
+/// joint), within the limits (the Panda's joint 4 must be bent: its zero is outside them).
+pub fn drawn_pose<const N: usize>(chain: &Chain<f64, N>) -> SVector<f64, N> {
+    SVector::from_fn(|i, _| chain.joints()[i].limits().centre().unwrap_or(0.0))
+}
+
+/// Pixels of the plot's longer side (the map is drawn to scale: one metre is as long across as up).
+const PLOT: f64 = 640.0;
+/// Widths and heights (pixels) of the picture's parts around the plot.
+const MARGIN: u32 = 12;
+const CAPTION: u32 = 36;
+const Y_LABELS: u32 = 60;
+const X_LABELS: u32 = 50;
+const KEY: u32 = 130;
+/// Pixels above the map and the robot kept clear for the legend (three rows).
+const LEGEND: f64 = 76.0;
+
+/// The part of the map to draw: the occupied cells and the drawn robot, with a margin of 4 %.
+fn extent(map: &Map, robot: &[(f64, f64)]) -> ((f64, f64), (f64, f64)) {
+    let cell_x = (map.x_range.1 - map.x_range.0) / GRID as f64;
+    let cell_z = (map.z_range.1 - map.z_range.0) / GRID as f64;
+    let (mut x, mut z) = ((f64::INFINITY, f64::NEG_INFINITY), (f64::INFINITY, f64::NEG_INFINITY));
+    let mut cover = |px: f64, pz: f64| {
+        x = (x.0.min(px), x.1.max(px));
+        z = (z.0.min(pz), z.1.max(pz));
+    };
+    for (k, _) in map.counts.iter().enumerate().filter(|(_, c)| **c > 0) {
+        let (row, col) = (k / GRID, k % GRID);
+        let x0 = map.x_range.0 + col as f64 * cell_x;
+        let z1 = map.z_range.1 - row as f64 * cell_z;
+        cover(x0, z1 - cell_z);
+        cover(x0 + cell_x, z1);
+    }
+    for &(px, pz) in robot {
+        cover(px, pz);
+    }
+    if !(x.0 < x.1 && z.0 < z.1) {
+        return (map.x_range, map.z_range);
+    }
+    let pad = 0.04 * (x.1 - x.0).max(z.1 - z.0);
+    ((x.0 - pad, x.1 + pad), (z.0 - pad, z.1 + pad))
+}
+
+/// Draws the map, a colour bar of mean manipulability, and the robot at [`drawn_pose`] (link
+/// origins projected onto the plane). The plot is cropped to where the tool goes and drawn to scale.
 pub fn draw<const N: usize>(path: &Path, map: &Map, chain: &Chain<f64, N>) -> Result<(), Box<dyn Error>> {
-    let root = SVGBackend::new(path, (820, 760)).into_drawing_area();
+    let q = drawn_pose(chain);
+    let base = chain.base().translation.vector;
+    let mut points = vec![(base.x, base.z)];
+    points.extend(chain.link_frames_matrix(&q).iter().map(|f| (f.translation.vector.x, f.translation.vector.z)));
+    let tool = chain.fk_matrix(&q).translation.vector;
+    points.push((tool.x, tool.z));
+    let (x_range, mut z_range) = extent(map, &points);
+    let scale = PLOT / (x_range.1 - x_range.0).max(z_range.1 - z_range.0);
+    // Headroom above everything drawn, for the legend.
+    z_range.1 += LEGEND / scale;
+    let (plot_w, plot_h) = (((x_range.1 - x_range.0) * scale) as u32, ((z_range.1 - z_range.0) * scale) as u32);
+    let chart_w = MARGIN + Y_LABELS + plot_w + MARGIN;
+    let size = (chart_w + KEY, CAPTION + MARGIN + plot_h + X_LABELS + MARGIN);
+    let root = SVGBackend::new(path, size).into_drawing_area();
     root.fill(&WHITE)?;
     let caption = format!(
         "{}: {} configurations, {} within {:.0} mm of the plane y = 0",
@@ -278,43 +336,77 @@ pub fn draw<const N: usize>(path: &Path, map: &Map, chain: &Chain<f64, N>) -> Re
         map.in_slab,
         map.half_thickness * 1e3
     );
-    let mut chart = ChartBuilder::on(&root)
-        .caption(caption, ("sans-serif", 18))
-        .margin(12)
-        .x_label_area_size(40)
-        .y_label_area_size(50)
-        .right_y_label_area_size(10)
-        .build_cartesian_2d(map.x_range.0..map.x_range.1, map.z_range.0..map.z_range.1)?;
-    chart.configure_mesh().x_desc("x (m), base frame").y_desc("z (m)").disable_mesh().draw()?;
+    let body = root.titled(&caption, ("sans-serif", 18))?;
+    let (left, right) = body.split_horizontally(chart_w);
+    let mut chart = ChartBuilder::on(&left)
+        .margin(MARGIN)
+        .x_label_area_size(X_LABELS)
+        .y_label_area_size(Y_LABELS)
+        .build_cartesian_2d(x_range.0..x_range.1, z_range.0..z_range.1)?;
+    // Ticks at whole tenths print "-0.0" for a rounding error below zero: print 0.
+    let metres = |v: &f64| format!("{:.1}", if v.abs() < 1e-9 { 0.0 } else { *v });
+    chart
+        .configure_mesh()
+        .x_desc("x (m), base frame")
+        .y_desc("z (m)")
+        .x_label_formatter(&metres)
+        .y_label_formatter(&metres)
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 15))
+        .disable_mesh()
+        .draw()?;
     let cell_x = (map.x_range.1 - map.x_range.0) / GRID as f64;
     let cell_z = (map.z_range.1 - map.z_range.0) / GRID as f64;
     let most = map.counts.iter().copied().max().unwrap_or(1).max(1) as f64;
     let max_w = if map.max_manipulability > 0.0 { map.max_manipulability } else { 1.0 };
+    let opacity = |c: f64| 0.15 + 0.85 * (c.ln_1p() / most.ln_1p());
     chart.draw_series(map.counts.iter().enumerate().filter(|(_, c)| **c > 0).map(|(k, &c)| {
         let (row, col) = (k / GRID, k % GRID);
         let x0 = map.x_range.0 + col as f64 * cell_x;
         let z1 = map.z_range.1 - row as f64 * cell_z;
         // Opacity by density (log scale, so sparse edges stay visible), colour by manipulability.
-        let alpha = 0.15 + 0.85 * ((c as f64).ln_1p() / most.ln_1p());
-        let colour = ramp(map.mean_manipulability[k] / max_w).mix(alpha);
+        let colour = ramp(map.mean_manipulability[k] / max_w).mix(opacity(c as f64));
         Rectangle::new([(x0, z1 - cell_z), (x0 + cell_x, z1)], colour.filled())
     }))?;
-    // The robot at q = 0: base, every link origin, tool.
-    let q = SVector::<f64, N>::zeros();
-    let base = chain.base().translation.vector;
-    let mut points = vec![(base.x, base.z)];
-    points.extend(chain.link_frames_matrix(&q).iter().map(|f| (f.translation.vector.x, f.translation.vector.z)));
-    let tool = chain.fk_matrix(&q).translation.vector;
-    points.push((tool.x, tool.z));
     chart
         .draw_series(LineSeries::new(points.clone(), BLACK.stroke_width(3)))?
-        .label("robot at its zero pose")
+        .label("robot, mid-range joints")
         .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], BLACK.stroke_width(3)));
     chart.draw_series(points.iter().map(|&p| Circle::new(p, 4, BLACK.filled())))?;
-    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw()?;
-    // The colour key.
-    let key = format!("colour: mean manipulability, 0 to {:.3} (dark to yellow); opacity: density", max_w);
-    root.draw(&Text::new(key, (70, 735), ("sans-serif", 14).into_font()))?;
+    // The opacity's key: a faint and a solid cell.
+    for (label, alpha) in [("few positions", opacity(1.0)), ("many (log scale)", opacity(most))] {
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())?
+            .label(label)
+            .legend(move |(x, y)| Rectangle::new([(x + 4, y - 6), (x + 16, y + 6)], ramp(0.5).mix(alpha).filled()));
+    }
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::UpperLeft)
+        .label_font(("sans-serif", 13))
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    // The colour bar, beside the plot and as tall as it.
+    let mut bar = ChartBuilder::on(&right)
+        .margin_top(MARGIN)
+        .margin_bottom(MARGIN + X_LABELS)
+        .margin_right(MARGIN)
+        .y_label_area_size(Y_LABELS + 10)
+        .build_cartesian_2d(0.0..1.0, 0.0..max_w)?;
+    bar.configure_mesh()
+        .disable_x_axis()
+        .disable_mesh()
+        .y_desc("mean manipulability")
+        .y_label_formatter(&|w| format!("{w:.2}"))
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 15))
+        .draw()?;
+    const STEPS: usize = 100;
+    bar.draw_series((0..STEPS).map(|i| {
+        let (a, b) = (i as f64 / STEPS as f64, (i + 1) as f64 / STEPS as f64);
+        Rectangle::new([(0.0, a * max_w), (1.0, b * max_w)], ramp((a + b) / 2.0).filled())
+    }))?;
     root.present()?;
     Ok(())
 }

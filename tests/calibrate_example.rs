@@ -4,6 +4,8 @@
 #[path = "../examples/calibrate.rs"]
 #[allow(dead_code)]
 mod calibrate;
+#[path = "common/svg.rs"]
+mod svg;
 
 #[test]
 fn example_calibrates_and_writes_its_files() {
@@ -17,8 +19,8 @@ fn example_calibrates_and_writes_its_files() {
     assert!(after < 0.02, "{line}");
 
     let doc_text = std::fs::read_to_string(&svg).unwrap();
+    assert!(svg::check(&svg.display().to_string(), &doc_text) > 0);
     let doc = roxmltree::Document::parse(&doc_text).unwrap();
-    assert_eq!(doc.root_element().tag_name().name(), "svg");
     assert!(doc_text.contains("before: the nominal table") && doc_text.contains("after: the calibrated table"));
     assert!(doc.descendants().filter(|n| n.has_tag_name("rect")).count() > 600, "one bar per test pose, twice");
 

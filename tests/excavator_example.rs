@@ -4,6 +4,8 @@
 #[path = "../examples/excavator.rs"]
 #[allow(dead_code)]
 mod excavator;
+#[path = "common/svg.rs"]
+mod svg;
 
 use std::time::Duration;
 
@@ -36,11 +38,8 @@ fn example_prints_the_report_and_writes_its_pictures() {
     assert!(text.contains("IK iterations per second"));
 
     for file in [&pose, &paths] {
-        let svg = std::fs::read_to_string(file).unwrap();
-        let doc = roxmltree::Document::parse(&svg).unwrap_or_else(|e| panic!("{}: {e}", file.display()));
-        assert_eq!(doc.root_element().tag_name().name(), "svg");
-        let texts: Vec<&str> = doc.descendants().filter(|n| n.has_tag_name("text")).filter_map(|n| n.text()).collect();
-        assert!(!texts.is_empty(), "{} has no text", file.display());
+        let text = std::fs::read_to_string(file).unwrap();
+        assert!(svg::check(&file.display().to_string(), &text) > 0, "{} has no text", file.display());
     }
     let pose_svg = std::fs::read_to_string(&pose).unwrap();
     assert!(pose_svg.contains("bucket tip (-4.9213, 0.0000, 3.1213)"));
