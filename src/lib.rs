@@ -17,4 +17,5 @@ pub use kin_urdf as urdf;
 pub use kin_core::nalgebra;
 
 mod robot;
+pub mod view;
 pub use robot::{LoadError, Robot};

@@ -26,6 +26,7 @@ from ._kin import (
     Robot,
     RobotFileError,
     UrdfError,
+    View,
     __version__,
 )
 
@@ -38,5 +39,6 @@ __all__ = [
     "Robot",
     "RobotFileError",
     "UrdfError",
+    "View",
     "robots",
 ]

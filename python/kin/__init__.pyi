@@ -243,6 +243,30 @@ class Robot:
         bad input and for a robot with no closed form (e.g. random twists).
         """
 
+    # -- 3D view -----------------------------------------------------------------------------
+    def view(
+        self,
+        path: Optional[Union[str, "os.PathLike[str]"]] = None,
+        q: Optional[_Array] = None,
+        solutions: Optional[_Array] = None,
+        trajectory: Optional[object] = None,
+        scene: Optional[object] = None,
+        spheres: bool = False,
+        three_dir: Optional[str] = None,
+    ) -> "View":
+        """A self-contained HTML page that draws the robot in 3D with three.js, written to ``path``
+        if given, and returned as a ``View`` (Jupyter shows it inline).
+
+        The page has a slider per joint (within its limits), the tool pose as numbers, joint frames
+        on request, ``solutions`` ``(k, dof)`` as translucent ghosts labelled 1..k (keys n and p step
+        through them; an empty array makes the page say there is no solution), and a
+        ``trajectory`` (a CSV path with columns ``t, q1..qn``, a ``(t, q)`` pair, or an object with
+        ``t`` and ``q``) that plays in real time with a time scrubber and the tool's trace.
+        ``three_dir`` is the folder of npm's ``three`` package, relative to the page or absolute
+        (default: a CDN, by version). The page computes forward kinematics itself; its
+        ``window.kin.linkFrames(q)`` equals ``link_frames(q).tolist()``.
+        """
+
     # -- export ------------------------------------------------------------------------------
     def to_urdf(self) -> str:
         """The robot as a URDF document (one link per DH frame; joints named as here)."""
@@ -252,3 +276,15 @@ class Robot:
         """The robot as a kin robot file (JSON); ``from_json_string`` reads it back exactly."""
     def __eq__(self, value: object, /) -> bool: ...
     def __reduce__(self) -> Tuple[object, Tuple[str]]: ...
+
+class View:
+    """A page written by ``Robot.view``: its HTML and the file it went to."""
+
+    @property
+    def html(self) -> str:
+        """The whole HTML document."""
+    @property
+    def path(self) -> Optional[str]:
+        """The file written, or ``None``."""
+    def _repr_html_(self) -> str:
+        """An iframe holding the page (how Jupyter displays it)."""

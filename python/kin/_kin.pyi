@@ -8,6 +8,7 @@ from . import (
     Robot as Robot,
     RobotFileError as RobotFileError,
     UrdfError as UrdfError,
+    View as View,
     __version__ as __version__,
 )
 
@@ -20,6 +21,7 @@ __all__ = [
     "Robot",
     "RobotFileError",
     "UrdfError",
+    "View",
     "__version__",
 ]
 

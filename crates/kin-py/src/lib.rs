@@ -9,6 +9,7 @@ mod convert;
 mod errors;
 mod ik;
 mod robot;
+mod view;
 
 use pyo3::prelude::*;
 
@@ -18,6 +19,7 @@ fn _kin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     let py = m.py();
     m.add_class::<robot::Robot>()?;
     m.add_class::<ik::IkResult>()?;
+    m.add_class::<view::View>()?;
     m.add("KinError", py.get_type::<errors::KinError>())?;
     m.add("UrdfError", py.get_type::<errors::UrdfError>())?;
     m.add("RobotFileError", py.get_type::<errors::RobotFileError>())?;

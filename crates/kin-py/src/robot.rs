@@ -463,6 +463,30 @@ impl Robot {
         ik::solve_all(py, &self.inner, target, q0)
     }
 
+    /// A self-contained HTML page that draws the robot in 3D (three.js), written to `path` if given:
+    /// sliders, the tool pose, `solutions` (k, dof) as labelled ghosts, and a `trajectory` (a CSV path,
+    /// a `(t, q)` pair, or an object with `t` and `q`) with a time scrubber. Returns a `kin.View`,
+    /// which Jupyter shows inline. `three_dir` is a local copy of npm's `three` package (default: a
+    /// CDN). `scene` and `spheres` need kin's collision models.
+    #[pyo3(signature = (path = None, q = None, solutions = None, trajectory = None, scene = None, spheres = false,
+        three_dir = None))]
+    #[allow(clippy::too_many_arguments)]
+    fn view(
+        &self,
+        path: Option<PathBuf>,
+        q: Option<&Bound<'_, PyAny>>,
+        solutions: Option<&Bound<'_, PyAny>>,
+        trajectory: Option<&Bound<'_, PyAny>>,
+        scene: Option<&Bound<'_, PyAny>>,
+        spheres: bool,
+        three_dir: Option<String>,
+    ) -> PyResult<crate::view::View> {
+        if scene.is_some() || spheres {
+            return Err(errors::kin_error("view: scene and spheres need a collision model, which this robot has not"));
+        }
+        crate::view::view(&self.inner, path, q, solutions, trajectory, three_dir)
+    }
+
     /// The robot as a URDF document.
     fn to_urdf(&self) -> String {
         self.inner.to_urdf()

@@ -67,6 +67,9 @@ pub enum Command {
         #[arg(long, value_name = "METRES")]
         huber: Option<f64>,
     },
+    /// Write one self-contained HTML page that draws the robot in 3D (three.js): a slider per joint,
+    /// the tool pose, IK solutions as ghosts, a motion with a time scrubber.
+    View(ViewArgs),
     /// Write the chain as a robot file (toml, json) or a URDF.
     Convert {
         /// The robot.
@@ -124,6 +127,43 @@ pub struct IkArgs {
     /// from random configurations.
     #[arg(long, value_name = "K", default_value_t = 100)]
     pub restarts: usize,
+}
+
+/// `kin view`'s arguments.
+#[derive(Debug, Args)]
+pub struct ViewArgs {
+    /// The robot.
+    #[arg(value_name = "ROBOT")]
+    pub robot: String,
+    /// The URDF link the chain starts at (default: the root).
+    #[arg(long, value_name = "LINK")]
+    pub base: Option<String>,
+    /// The URDF link the chain ends at (default: the only leaf).
+    #[arg(long, value_name = "LINK")]
+    pub tip: Option<String>,
+    /// The configuration shown first (default: the centres of the joint ranges).
+    #[arg(long, value_name = "Q1,Q2,...", allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Draw the IK solution for this tool position (metres) as a ghost of the arm.
+    #[arg(long, value_name = "X,Y,Z", allow_hyphen_values = true)]
+    pub position: Option<String>,
+    /// The target tool orientation as a unit quaternion, scalar last (with --position).
+    #[arg(long, value_name = "QX,QY,QZ,QW", allow_hyphen_values = true, requires = "position")]
+    pub quaternion: Option<String>,
+    /// Draw every closed-form solution (with --position), not only the one nearest the configuration.
+    #[arg(long, requires = "position")]
+    pub all: bool,
+    /// A motion to play: a CSV file with columns t,q1..qN (a header naming them, as `kin path`
+    /// writes, or none).
+    #[arg(long, value_name = "FILE.csv")]
+    pub trajectory: Option<String>,
+    /// The folder of npm's `three` package (relative to the HTML file, or absolute) instead of the
+    /// CDN, for offline use.
+    #[arg(long, value_name = "DIR")]
+    pub three_dir: Option<String>,
+    /// The HTML file to write.
+    #[arg(short, long, value_name = "FILE.html")]
+    pub output: String,
 }
 
 /// `--solver`: a numeric solver of kin-ik, or the closed form of kin-analytic.

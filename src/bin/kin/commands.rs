@@ -10,7 +10,7 @@ use kin::nalgebra::{Isometry3, Matrix4, Point3, Quaternion, SVector, Translation
 use serde_json::{Value, json};
 
 use crate::Failure;
-use crate::args::{Cli, Command, Format, IkArgs, RobotArgs, Solver};
+use crate::args::{Cli, Command, Format, IkArgs, RobotArgs, Solver, ViewArgs};
 
 /// Runs one command.
 pub fn run(cli: Cli) -> Result<(), Failure> {
@@ -23,6 +23,7 @@ pub fn run(cli: Cli) -> Result<(), Failure> {
             calibrate(&robot, &measurements, &output, &fix, huber)
         }
         Command::Convert { robot, to, output } => convert(&robot, to, output.as_deref()),
+        Command::View(args) => view(&args),
     }
 }
 
@@ -148,9 +149,14 @@ fn jacobian(args: &RobotArgs, q: &str) -> Result<(), Failure> {
 
 /// The target of `kin ik`: a position, or a pose with `--quaternion` (normalised; scalar last).
 fn target(args: &IkArgs) -> Result<Target<f64>, Failure> {
-    let p = exactly("--position", &args.position, 3, "numbers (x, y, z)")?;
+    parse_target(&args.position, args.quaternion.as_deref())
+}
+
+/// A position target, or a pose target with a quaternion (normalised; scalar last).
+fn parse_target(position: &str, quaternion: Option<&str>) -> Result<Target<f64>, Failure> {
+    let p = exactly("--position", position, 3, "numbers (x, y, z)")?;
     let position = Point3::new(p[0], p[1], p[2]);
-    let Some(text) = &args.quaternion else {
+    let Some(text) = quaternion else {
         return Ok(Target::Position(position));
     };
     let q = exactly("--quaternion", text, 4, "numbers (qx, qy, qz, qw)")?;
@@ -333,4 +339,53 @@ fn convert(args: &RobotArgs, to: Format, output: Option<&str>) -> Result<(), Fai
         None => print!("{text}"),
     }
     Ok(())
+}
+
+/// `kin view`: the page, with the solutions for `--position` as ghosts. A pose with no solution still
+/// gets its page (which says so), with exit status 1.
+fn view(args: &ViewArgs) -> Result<(), Failure> {
+    let robot = Robot::load(&args.robot, args.base.as_deref(), args.tip.as_deref())?;
+    let mut page = kin::view::View::new(&robot);
+    if let Some(text) = &args.q {
+        page = page.with_q(&joint_values("--q", text, &robot)?)?;
+    }
+    if let Some(path) = &args.trajectory {
+        let text = std::fs::read_to_string(path).map_err(|e| Failure::BadInput(format!("{path}: {e}")))?;
+        let motion = kin::view::Motion::from_csv(&text, robot.chain().dof())
+            .map_err(|e| Failure::BadInput(format!("{path}: {e}")))?;
+        page = page.with_motion(motion)?;
+    }
+    if let Some(dir) = &args.three_dir {
+        page = page.with_three(kin::view::ThreeJs::Dir(dir.clone()));
+    }
+    let mut found = true;
+    if let Some(position) = &args.position {
+        let target = parse_target(position, args.quaternion.as_deref())?;
+        let seed = match &args.q {
+            Some(text) => joint_values("--q", text, &robot)?,
+            None => robot.chain().limit_centres(),
+        };
+        let chosen = if args.all {
+            with_chain!(robot.chain(), c => solutions(c, &target, &seed)?)
+        } else {
+            match SolverConfig::new(kin::ik::SolverKind::DampedLeastSquares, 100).build::<f64>().solve_dyn(
+                robot.chain(),
+                &target,
+                &seed,
+            ) {
+                Ok(sol) => vec![sol.q().to_vec()],
+                Err(DynIkError::NotConverged { .. } | DynIkError::Unreachable { .. }) => Vec::new(),
+                Err(other) => return Err(other.into()),
+            }
+        };
+        found = !chosen.is_empty();
+        page = if found {
+            page.with_solutions(&chosen)?
+        } else {
+            eprintln!("no IK solution for this target; the page says so");
+            page.with_message("No IK solution for this target.")
+        };
+    }
+    std::fs::write(&args.output, page.to_html()).map_err(|e| Failure::BadInput(format!("{}: {e}", args.output)))?;
+    if found { Ok(()) } else { Err(Failure::NotConverged) }
 }

@@ -1,0 +1,190 @@
+"""The 3D view in a real browser: headless Chromium loads pages written by `kin view` and
+`Robot.view` (three.js from a local npm copy) and is asked what it computed and drew.
+
+Run by `.ci/view`, which installs Chromium, chromedriver, selenium and three.js and sets:
+KIN_BIN (the `kin` binary), KIN_VIEW_DIR (a folder holding `node_modules/three`, where pages are
+written) and, optionally, KIN_SCREENSHOTS (a folder for PNG screenshots).
+"""
+
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+from selenium import webdriver
+from selenium.webdriver.chrome.service import Service
+from selenium.webdriver.support.ui import WebDriverWait
+
+import kin
+
+BIN = os.environ["KIN_BIN"]
+DIR = Path(os.environ["KIN_VIEW_DIR"])
+THREE = "node_modules/three"  # relative to the pages, as users pass it
+SHOTS = os.environ.get("KIN_SCREENSHOTS")
+
+
+@pytest.fixture(scope="module")
+def browser():
+    options = webdriver.ChromeOptions()
+    for flag in (
+        "--headless=new",
+        "--no-sandbox",
+        "--use-angle=swiftshader",
+        "--enable-unsafe-swiftshader",
+        # Module scripts (three.js) from file:// URLs.
+        "--allow-file-access-from-files",
+        "--window-size=1280,800",
+    ):
+        options.add_argument(flag)
+    options.set_capability("goog:loggingPrefs", {"browser": "ALL"})
+    driver = webdriver.Chrome(service=Service("/usr/bin/chromedriver"), options=options)
+    yield driver
+    driver.quit()
+
+
+def kin_view(*args):
+    subprocess.run([BIN, "view", *args], check=True, capture_output=True, text=True)
+
+
+def open_page(browser, page):
+    browser.get_log("browser")  # drop what earlier pages logged
+    browser.get(page.resolve().as_uri())
+    WebDriverWait(browser, 60).until(lambda d: d.execute_script("return Boolean(window.kin && window.kin.ready)"))
+    errors = [e for e in browser.get_log("browser") if e["level"] == "SEVERE"]
+    assert errors == [], errors
+
+
+def drawn_fraction(browser):
+    """The share of the canvas's pixels that the renderer drew (its clear colour is transparent)."""
+    return browser.execute_script(
+        """
+        const c = document.querySelector('#scene canvas');
+        const t = document.createElement('canvas');
+        t.width = c.width; t.height = c.height;
+        const x = t.getContext('2d');
+        x.drawImage(c, 0, 0);
+        const d = x.getImageData(0, 0, t.width, t.height).data;
+        let n = 0;
+        for (let i = 3; i < d.length; i += 4) if (d[i] > 0) n++;
+        return n / (t.width * t.height);
+        """
+    )
+
+
+def screenshot(browser, name):
+    if SHOTS:
+        Path(SHOTS).mkdir(parents=True, exist_ok=True)
+        browser.save_screenshot(str(Path(SHOTS) / name))
+
+
+def random_configurations(robot, n, rng):
+    limits = robot.limits  # (dof, 2), inf where continuous
+    lo = np.where(np.isfinite(limits[:, 0]), limits[:, 0], -np.pi)
+    hi = np.where(np.isfinite(limits[:, 1]), limits[:, 1], np.pi)
+    return lo + (hi - lo) * rng.random((n, robot.dof))
+
+
+@pytest.mark.parametrize("name", ["panda", "ur5", "excavator"])
+def test_the_pages_forward_kinematics_is_kins(browser, name):
+    page = DIR / f"{name}.html"
+    kin_view(name, "--three-dir", THREE, "-o", str(page))
+    open_page(browser, page)
+    robot = kin.Robot.builtin(name)
+    qs = random_configurations(robot, 100, np.random.default_rng(7))
+    frames = browser.execute_script("return arguments[0].map((q) => window.kin.linkFrames(q))", qs.tolist())
+    expected = robot.link_frames(qs)
+    assert np.asarray(frames).shape == expected.shape
+    assert np.abs(np.asarray(frames) - expected).max() < 1e-9
+    tools = browser.execute_script("return arguments[0].map((q) => window.kin.toolPose(q))", qs[:10].tolist())
+    assert np.abs(np.asarray(tools) - robot.fk(qs[:10])).max() < 1e-9
+    counts = browser.execute_script("return window.kin.counts()")
+    assert counts == {"links": robot.dof + 1, "spheres": 0, "sceneObjects": 0, "ghosts": 0}
+    assert drawn_fraction(browser) > 0.01
+    if name == "panda":
+        screenshot(browser, "view-panda.png")
+
+
+def test_every_ur5_solution_is_a_ghost(browser):
+    ur5 = kin.Robot.builtin("ur5")
+    pose = ur5.fk([0.4, -1.1, 1.3, -0.9, 1.2, 0.3])
+    solutions = ur5.ik_all(pose)
+    assert len(solutions) == 8  # a generic pose
+    position = ",".join(f"{x:.17g}" for x in pose[:3, 3])
+    w = np.sqrt(max(0.0, 1 + np.trace(pose[:3, :3]))) / 2
+    r = pose[:3, :3]
+    quaternion = [(r[2, 1] - r[1, 2]) / (4 * w), (r[0, 2] - r[2, 0]) / (4 * w), (r[1, 0] - r[0, 1]) / (4 * w), w]
+    page = DIR / "ur5-solutions.html"
+    kin_view("ur5", "--position", position, "--quaternion", ",".join(f"{x:.17g}" for x in quaternion), "--all",
+             "--three-dir", THREE, "-o", str(page))
+    open_page(browser, page)
+    assert browser.execute_script("return window.kin.counts()")["ghosts"] == 8
+    # Each ghost reaches the pose: step to it and read the page's own tool pose.
+    for k in range(8):
+        browser.execute_script("window.kin.selectSolution(arguments[0])", k)
+        q = browser.execute_script("return window.kin.q()")
+        assert np.abs(np.asarray(browser.execute_script("return window.kin.toolPose(arguments[0])", q)) - pose).max() < 1e-8
+    browser.execute_script("window.kin.selectSolution(0)")
+    assert drawn_fraction(browser) > 0.01
+    screenshot(browser, "view-ur5-solutions.png")
+
+
+def test_robot_view_from_python_and_playback(browser, tmp_path):
+    robot = kin.Robot.builtin("excavator")
+    t = np.linspace(0.0, 2.0, 41)
+    q = np.stack([0.3 * np.sin(t), -0.8 + 0.2 * t, 0.8 - 0.3 * t, 0.1 * t], axis=1)
+    page = DIR / "excavator-motion.html"
+    view = robot.view(str(page), trajectory=(t, q), three_dir=THREE)
+    assert view.path == str(page) and page.read_text() == view.html
+    assert "<iframe" in view._repr_html_()
+    open_page(browser, page)
+    for time in (0.0, 0.37, 1.0, 1.234, 2.0):
+        browser.execute_script(
+            "const s = document.getElementById('scrubber'); s.value = arguments[0];"
+            "s.dispatchEvent(new Event('input'));",
+            time,
+        )
+        shown = np.asarray(browser.execute_script("return window.kin.q()"))
+        expected = np.array([np.interp(time, t, q[:, i]) for i in range(4)])
+        assert np.abs(shown - expected).max() < 1e-12
+        assert abs(browser.execute_script("return window.kin.time()") - time) < 1e-12
+    # A CSV file as `kin path` writes it plays the same.
+    csv = tmp_path / "motion.csv"
+    header = "t,s," + ",".join(f"q{i}" for i in range(1, 5)) + "," + ",".join(f"qd{i}" for i in range(1, 5))
+    rows = [[ti, ti / 2, *qi, *np.zeros(4)] for ti, qi in zip(t, q)]
+    csv.write_text(header + "\n" + "\n".join(",".join(f"{x:.17g}" for x in r) for r in rows) + "\n")
+    page2 = DIR / "excavator-csv.html"
+    kin_view("excavator", "--trajectory", str(csv), "--three-dir", THREE, "-o", str(page2))
+    open_page(browser, page2)
+    browser.execute_script("window.kin.setTime(1.234)")
+    shown = np.asarray(browser.execute_script("return window.kin.q()"))
+    assert np.abs(shown - np.array([np.interp(1.234, t, q[:, i]) for i in range(4)])).max() < 1e-12
+    assert drawn_fraction(browser) > 0.01
+    screenshot(browser, "view-excavator-motion.png")
+
+
+def test_bad_input_is_exit_status_2(tmp_path):
+    bad = tmp_path / "bad.csv"
+    bad.write_text("t,q1,q2,q3,q4\n0,0,0,0,0\n0,1,1,1,1\n")  # time does not increase
+    out = subprocess.run([BIN, "view", "excavator", "--trajectory", str(bad), "-o", str(tmp_path / "x.html")],
+                         capture_output=True, text=True)
+    assert out.returncode == 2 and "does not increase" in out.stderr and len(out.stderr.strip().splitlines()) == 1
+    wide = tmp_path / "wide.csv"
+    wide.write_text("0,0,0\n1,1,1\n")
+    out = subprocess.run([BIN, "view", "excavator", "--trajectory", str(wide), "-o", str(tmp_path / "x.html")],
+                         capture_output=True, text=True)
+    assert out.returncode == 2 and "columns" in out.stderr
+    with pytest.raises(kin.KinError, match="does not increase"):
+        kin.Robot.builtin("excavator").view(trajectory=([0.0, 0.0], np.zeros((2, 4))))
+    with pytest.raises(FileNotFoundError):
+        kin.Robot.builtin("excavator").view(trajectory=str(tmp_path / "missing.csv"))
+
+
+def test_a_pose_without_solutions_says_so(browser):
+    page = DIR / "ur5-none.html"
+    out = subprocess.run([BIN, "view", "ur5", "--position", "5,0,0", "--all", "--three-dir", THREE, "-o", str(page)],
+                         capture_output=True, text=True)
+    assert out.returncode == 1
+    open_page(browser, page)
+    assert "No IK solution" in browser.execute_script("return document.getElementById('message').textContent")
+    assert browser.execute_script("return window.kin.counts()")["ghosts"] == 0
