@@ -399,9 +399,14 @@ const box = new THREE.Box3();
 placeArm(arm, state.q);
 const framed = [...arm, ...ghosts.flatMap((x) => x.groups), ...sceneObjects.filter((o, i) => data.scene[i].kind !== 'plane')];
 for (const g of framed) { g.updateMatrixWorld(true); box.expandByObject(g); }
+// A motion: every sample's link origins and tool.
+for (const q of motion ? motion.q : []) {
+  for (const m of linkMatrices(q)) box.expandByPoint(new THREE.Vector3(m[3], m[7], m[11]));
+  box.expandByPoint(toolPoint(q));
+}
 const centre = box.isEmpty() ? new THREE.Vector3() : box.getCenter(new THREE.Vector3());
 const extent = box.isEmpty() ? size : Math.max(box.getSize(new THREE.Vector3()).length(), 0.1 * size);
-camera.position.copy(centre).add(new THREE.Vector3(0.75, -1.05, 0.55).multiplyScalar(extent));
+camera.position.copy(centre).add(new THREE.Vector3(0.9, -1.25, 0.65).multiplyScalar(extent));
 camera.near = extent / 1000;
 camera.far = extent * 100;
 camera.updateProjectionMatrix();
