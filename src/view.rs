@@ -363,8 +363,7 @@ impl<'a> View<'a> {
                 })
             })
             .collect();
-        let links: Vec<Value> =
-            (0..=chain.dof()).map(|i| json!({ "meshes": [], "sketch": self.sketch(i) })).collect();
+        let links: Vec<Value> = (0..=chain.dof()).map(|i| json!({ "meshes": [], "sketch": self.sketch(i) })).collect();
         let ghosts: Vec<Value> =
             self.ghosts.iter().enumerate().map(|(k, q)| json!({ "label": (k + 1).to_string(), "q": q })).collect();
         let trajectory = match &self.motion {
@@ -396,10 +395,15 @@ impl<'a> View<'a> {
         // Inside <script> elements nothing may close the element early.
         let data = self.data().to_string().replace("</", "<\\/");
         let import_map = import_map.to_string().replace("</", "<\\/");
-        fill(PAGE, &[("__TITLE__", &escape_html(self.robot.name())), ("__IMPORTMAP__", &import_map), ("__DATA__", &data), (
-            "__SCRIPT__",
-            SCRIPT,
-        )])
+        fill(
+            PAGE,
+            &[
+                ("__TITLE__", &escape_html(self.robot.name())),
+                ("__IMPORTMAP__", &import_map),
+                ("__DATA__", &data),
+                ("__SCRIPT__", SCRIPT),
+            ],
+        )
     }
 }
 
