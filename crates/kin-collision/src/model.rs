@@ -67,7 +67,12 @@ pub struct SphereModel {
 
 impl SphereModel {
     /// A model from its parts. `checked` and `excluded` hold indices into `bodies`, `a < b`.
-    pub fn from_parts(bodies: Vec<Body>, checked: Vec<(usize, usize)>, excluded: Vec<Exclusion>, overshoot: f64) -> Self {
+    pub fn from_parts(
+        bodies: Vec<Body>,
+        checked: Vec<(usize, usize)>,
+        excluded: Vec<Exclusion>,
+        overshoot: f64,
+    ) -> Self {
         SphereModel { bodies, checked, excluded, overshoot }
     }
 
