@@ -1,6 +1,9 @@
 //! The sphere model of a robot: bodies, their spheres, and the pairs of bodies that are checked.
 
+use kin_core::DynChain;
 use nalgebra::Point3;
+
+use crate::{FitOptions, ModelError, PairOptions, RobotGeometry, choose_pairs, fit_spheres};
 
 /// A ball: its centre (metres) in the frame of the body that holds it, and its radius (metres).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -74,6 +77,41 @@ impl SphereModel {
         overshoot: f64,
     ) -> Self {
         SphereModel { bodies, checked, excluded, overshoot }
+    }
+
+    /// Fits spheres to `geometry` ([`fit_spheres`]) and chooses the checked pairs ([`choose_pairs`])
+    /// with `chain` (the chain of the same base and tip, which moves the bodies).
+    ///
+    /// # Errors
+    /// Those of [`fit_spheres`] and [`choose_pairs`].
+    ///
+    /// ```
+    /// use kin_collision::{FitOptions, PairOptions, RobotGeometry, SphereModel};
+    /// let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data");
+    /// let urdf = format!("{dir}/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf");
+    /// let geometry = RobotGeometry::from_urdf_file(&urdf, "base_link", "tool0", &[dir.into()])?;
+    /// let chain = kin_urdf::load_dyn_chain::<f64>(&std::fs::read_to_string(&urdf)?, Some("base_link"), Some("tool0"))?;
+    /// let fit = FitOptions { max_spheres: Some(30), overshoot: None, resolution: 16 };
+    /// let model = SphereModel::build(&geometry, &chain, &fit, &PairOptions { samples: 50, ..Default::default() })?;
+    /// assert_eq!(model.bodies().len(), 7);
+    /// assert!(model.bodies().iter().map(|b| b.spheres.len()).sum::<usize>() <= 30);
+    /// assert_eq!(model.checked_pairs().len() + model.excluded_pairs().len(), 7 * 6 / 2);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn build(
+        geometry: &RobotGeometry,
+        chain: &DynChain<f64>,
+        fit: &FitOptions,
+        pairs: &PairOptions,
+    ) -> Result<Self, ModelError> {
+        let fit = fit_spheres(geometry, fit)?;
+        let chosen = choose_pairs(geometry, &fit.bodies, chain, pairs)?;
+        Ok(SphereModel::from_parts(fit.bodies, chosen.checked, chosen.excluded, fit.overshoot))
+    }
+
+    /// The index of the body named `name` in [`SphereModel::bodies`].
+    pub fn body_index(&self, name: &str) -> Option<usize> {
+        self.bodies.iter().position(|b| b.name == name)
     }
 
     /// The bodies, fixed part first, then in chain order.
