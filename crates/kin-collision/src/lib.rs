@@ -4,6 +4,7 @@
 
 mod error;
 mod exact;
+mod file;
 mod fit;
 mod geometry;
 mod model;
