@@ -1,26 +1,7 @@
 //! Sphere-model files: TOML and JSON, for users to inspect and hand-tune.
 //!
-//! # Format
-//! ```toml
-//! overshoot = 0.012            # ε, metres
-//!
-//! [[body]]
-//! name = "panda_link0"         # the body's name (its URDF link)
-//! frame = "base"               # "base", or the chain joint index i of frame Link(i)
-//! spheres = [[-0.05, 0.0, 0.06, 0.08]]   # [x, y, z, r] in the body's frame, metres
-//!
-//! [[body]]
-//! name = "panda_link1"
-//! frame = 0
-//! spheres = [[0.0, -0.03, -0.1, 0.07], [0.0, 0.0, 0.0, 0.06]]
-//!
-//! [[excluded]]
-//! a = "panda_link0"            # body names
-//! b = "panda_link1"
-//! reason = "adjacent"          # "adjacent", "always" or "user"
-//! ```
-//! JSON holds the same fields: `{"overshoot": ..., "body": [...], "excluded": [...]}`. Every body pair
-//! not listed under `excluded` is checked.
+//! The format (bodies with name, frame and `[x, y, z, r]` spheres; excluded pairs with reasons; ε)
+//! is documented in the crate's README.
 
 use serde::{Deserialize, Serialize};
 

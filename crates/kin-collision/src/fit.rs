@@ -60,7 +60,7 @@ pub struct FitOptions {
 
 impl Default for FitOptions {
     fn default() -> Self {
-        FitOptions { max_spheres: Some(64), overshoot: Some(0.01), resolution: 40 }
+        FitOptions { max_spheres: Some(64), overshoot: Some(0.01), resolution: 32 }
     }
 }
 
@@ -107,9 +107,19 @@ pub fn fit_spheres(geometry: &RobotGeometry, options: &FitOptions) -> Result<Sph
         return Err(ModelError::BadShape { link: String::new(), field: "max_spheres", value: 0.0 });
     }
     let resolution = options.resolution.max(8);
-    let prepared: Vec<Option<Prepared>> = geometry.bodies.iter().map(|b| Prepared::new(b, resolution)).collect();
+    // Bodies are independent: one thread each.
+    let prepared: Vec<Option<Prepared>> = std::thread::scope(|scope| {
+        let jobs: Vec<_> = geometry.bodies.iter().map(|b| scope.spawn(move || Prepared::new(b, resolution))).collect();
+        jobs.into_iter().map(|j| j.join().ok().flatten()).collect()
+    });
     let run = |eps: f64| -> Vec<Vec<Sphere>> {
-        prepared.iter().map(|p| p.as_ref().map(|p| p.cover(eps)).unwrap_or_default()).collect()
+        std::thread::scope(|scope| {
+            let jobs: Vec<_> = prepared
+                .iter()
+                .map(|p| scope.spawn(move || p.as_ref().map(|p| p.cover(eps)).unwrap_or_default()))
+                .collect();
+            jobs.into_iter().map(|j| j.join().unwrap_or_default()).collect()
+        })
     };
     let total = |fit: &[Vec<Sphere>]| fit.iter().map(Vec::len).sum::<usize>();
     let cell = prepared.iter().flatten().map(|p| p.grid.s).fold(0.0, f64::max);
@@ -131,8 +141,8 @@ pub fn fit_spheres(geometry: &RobotGeometry, options: &FitOptions) -> Result<Sph
                 hi = lo;
             }
         }
-        for _ in 0..7 {
-            if hi - lo < 0.0005 {
+        for _ in 0..5 {
+            if hi - lo < 0.001 {
                 break;
             }
             let mid = 0.5 * (lo + hi);
@@ -146,12 +156,16 @@ pub fn fit_spheres(geometry: &RobotGeometry, options: &FitOptions) -> Result<Sph
         }
         spheres = best;
     }
-    let body_overshoot: Vec<f64> = geometry
-        .bodies
-        .iter()
-        .zip(&spheres)
-        .map(|(b, s)| if s.is_empty() { 0.0 } else { certify(&BodySolid::new(b), s) })
-        .collect();
+    let body_overshoot: Vec<f64> = std::thread::scope(|scope| {
+        let jobs: Vec<_> = geometry
+            .bodies
+            .iter()
+            .zip(&spheres)
+            .map(|(b, s)| scope.spawn(move || if s.is_empty() { 0.0 } else { certify(&BodySolid::new(b), s) }))
+            .collect();
+        // A certificate that could not be computed is no certificate: infinity.
+        jobs.into_iter().map(|j| j.join().unwrap_or(f64::INFINITY)).collect()
+    });
     let overshoot = body_overshoot.iter().copied().fold(0.0, f64::max);
     let bodies = geometry
         .bodies
@@ -420,7 +434,16 @@ impl Prepared {
                 items.push(Item::new(&points, start, c));
             }
         }
-        let distance = edt(&solid, n).into_iter().map(|d| d.sqrt() * s).collect();
+        // Distance from each cell's centre to the solid: exact in a band around it (where the targets
+        // fall), from the cells' transform beyond.
+        let band = max_eps + 2.0 * s;
+        let mut distance: Vec<f64> = edt(&solid, n).into_iter().map(|d| d.sqrt() * s).collect();
+        for (c, d) in distance.iter_mut().enumerate() {
+            let interior = solid[c] && !surface[c];
+            if !interior && *d <= band {
+                *d = exact.distance(&Point3::from(grid.center(c)), band + s);
+            }
+        }
         Some(Prepared { grid, solid, item_of, items, surface_items, points, distance, max_eps })
     }
 
@@ -544,7 +567,7 @@ impl Prepared {
         candidates.sort_by(|a, b| b.1.total_cmp(&a.1));
         let mut thinned: Vec<(V3, f64)> = Vec::new();
         for (c, r) in candidates {
-            if thinned.iter().all(|(k, kr)| (k - c).norm() > 0.5 * r.min(*kr).max(s)) {
+            if thinned.iter().all(|(k, kr)| (k - c).norm() > 0.5 * r.min(*kr).max(2.0 * s)) {
                 thinned.push((c, r));
             }
         }
@@ -606,7 +629,7 @@ impl Prepared {
 /// The body's surface as triangles in its frame: meshes as given, boxes exactly, cylinders and spheres
 /// by polyhedra circumscribed about them; and how far those polyhedra reach outside their primitives
 /// (plus a rounding margin).
-fn covering_triangles(body: &BodyGeometry) -> (Vec<[V3; 3]>, f64) {
+pub(crate) fn covering_triangles(body: &BodyGeometry) -> (Vec<[V3; 3]>, f64) {
     let mut out = Vec::new();
     let mut excess = 1e-9f64;
     for piece in &body.pieces {

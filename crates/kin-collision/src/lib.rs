@@ -9,9 +9,11 @@ mod fit;
 mod geometry;
 mod model;
 mod pairs;
+mod svg;
 
 pub use error::ModelError;
 pub use fit::{FitOptions, SphereFit, fit_spheres};
 pub use geometry::{BodyGeometry, MeshPaths, Piece, RobotGeometry, Shape, TriMesh};
 pub use model::{Body, BodyFrame, Exclusion, ExclusionReason, Sphere, SphereModel};
 pub use pairs::{PairOptions, Pairs, choose_pairs, srdf_disabled_pairs};
+pub use svg::spheres_svg;
