@@ -10,7 +10,7 @@
 use kin_core::{Chain, Dh, Joint, JointKind, Limits};
 use nalgebra::{Isometry3, Matrix3, RealField, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use crate::{UrdfError, UrdfPath};
+use crate::{Coupling, UrdfError, UrdfPath};
 
 /// The tolerance of the conversion's approximations.
 ///
@@ -117,6 +117,9 @@ pub struct DhTable {
     pub tool: Isometry3<f64>,
     /// Every link on the path, base and tip included, with the DH frame it is attached to.
     pub links: Vec<LinkOffset>,
+    /// How the rows follow the path's coordinates: the identity unless a mimic joint is on the path
+    /// (then [`DhTable::to_chain`] refuses and [`DhTable::to_mimic_chain`] takes the table).
+    pub coupling: Coupling,
 }
 
 /// An orthonormal frame: x and z axes (y = z × x) and origin.
@@ -432,7 +435,17 @@ impl UrdfPath {
             })
             .collect();
         let names = zero.joints.iter().map(|j| j.name.clone()).collect();
-        Ok(DhTable { base_link: self.base.clone(), tip_link: self.tip.clone(), names, joints, base, tool, links })
+        let coupling = self.coupling.clone();
+        Ok(DhTable {
+            base_link: self.base.clone(),
+            tip_link: self.tip.clone(),
+            names,
+            joints,
+            base,
+            tool,
+            links,
+            coupling,
+        })
     }
 
     /// Step 1, the path at `q = 0`: every movable joint's axis as a line in the base link's frame, and
@@ -480,8 +493,9 @@ impl DhTable {
     /// built as a `Chain<f64, N>` and converted by [`Chain::cast`]).
     ///
     /// # Errors
-    /// [`UrdfError::JointCount`] if `N` is not the table's length; [`UrdfError::Chain`] if a parameter,
-    /// limit, base or tool is not finite in `T`.
+    /// [`UrdfError::MimicJoint`] if a mimic joint is on the path (its row cannot move on its own: see
+    /// [`DhTable::to_mimic_chain`]); [`UrdfError::JointCount`] if `N` is not the table's length;
+    /// [`UrdfError::Chain`] if a parameter, limit, base or tool is not finite in `T`.
     ///
     /// ```
     /// let xml = r#"<robot name="r"><link name="a"/><link name="b"/>
@@ -493,6 +507,14 @@ impl DhTable {
     /// # Ok::<(), kin_urdf::UrdfError>(())
     /// ```
     pub fn to_chain<T: RealField + Copy, const N: usize>(&self) -> Result<Chain<T, N>, UrdfError> {
+        if let Some((joint, master, ..)) = self.coupling.mimics().next() {
+            return Err(UrdfError::MimicJoint { joint: joint.to_owned(), mimics: master.to_owned() });
+        }
+        self.rows_chain()
+    }
+
+    /// The rows as a chain of `N` independent joints, mimic rows included.
+    pub(crate) fn rows_chain<T: RealField + Copy, const N: usize>(&self) -> Result<Chain<T, N>, UrdfError> {
         if self.joints.len() != N {
             return Err(UrdfError::JointCount {
                 base: self.base_link.clone(),

@@ -48,7 +48,8 @@ impl DhTable {
     ///
     /// # Errors
     /// [`UrdfError::Chain`] with [`KinError::UnsupportedDof`] for no joints or more than
-    /// [`kin_core::MAX_DOF`], and the errors of [`DhTable::to_chain`].
+    /// [`kin_core::MAX_DOF`], and the errors of [`DhTable::to_chain`] ([`UrdfError::MimicJoint`] for a
+    /// mimic joint on the path: [`DhTable::to_mimic_chain`] takes those).
     ///
     /// ```
     /// let xml = r#"<robot name="r"><link name="a"/><link name="b"/>
@@ -59,6 +60,12 @@ impl DhTable {
     /// ```
     pub fn to_dyn_chain<T: RealField + Copy>(&self) -> Result<DynChain<T>, UrdfError> {
         with_dof!(self.dof(), N => self.to_chain::<T, N>().map(DynChain::from),
+            _ => Err(UrdfError::Chain(KinError::UnsupportedDof { found: self.dof() })))
+    }
+
+    /// The rows as a chain of independent joints, mimic rows included (for [`crate::MimicChain`]).
+    pub(crate) fn to_row_chain(&self) -> Result<DynChain<f64>, UrdfError> {
+        with_dof!(self.dof(), N => self.rows_chain::<f64, N>().map(DynChain::from),
             _ => Err(UrdfError::Chain(KinError::UnsupportedDof { found: self.dof() })))
     }
 }

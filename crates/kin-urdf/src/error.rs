@@ -15,8 +15,12 @@ use kin_core::KinError;
 /// - [`UrdfError::JointCount`]: the chain's `N` differs from the number of movable joints on the path.
 ///   The error says how many there are; [`movable_joint_count`](crate::movable_joint_count) tells it
 ///   up front.
-/// - [`UrdfError::UnsupportedJoint`], [`UrdfError::MimicJoint`]: the path crosses a joint that a serial
-///   chain of revolute and prismatic joints cannot represent. Choose another path or edit the file.
+/// - [`UrdfError::UnsupportedJoint`]: the path crosses a joint that a serial chain of revolute and
+///   prismatic joints cannot represent. Choose another path or edit the file.
+/// - [`UrdfError::MimicJoint`]: a fixed-size chain was asked of a path with a mimic joint on it, whose
+///   value follows another joint's. [`DhTable::to_mimic_chain`](crate::DhTable::to_mimic_chain) (and
+///   `kin::Robot`) give the path's kinematics in its coordinates.
+/// - [`UrdfError::InvalidMimic`]: a mimic joint on the path follows nothing a chain can follow.
 /// - [`UrdfError::NonFinite`], [`UrdfError::ZeroAxis`], [`UrdfError::InvertedLimits`],
 ///   [`UrdfError::MultipleParents`], [`UrdfError::KinematicLoop`], [`UrdfError::DuplicateLink`],
 ///   [`UrdfError::DanglingJoint`]: the file is invalid URDF.
@@ -124,20 +128,36 @@ pub enum UrdfError {
         /// `"floating"`, `"planar"` or `"spherical"`.
         kind: &'static str,
     },
-    /// A mimic joint lies on the path (its value is tied to another joint's, so it is not independent).
-    #[error("joint `{joint}` on the path mimics joint `{mimics}`")]
+    /// A chain of independent joints was asked of a path with a mimic joint on it (its value is tied
+    /// to another joint's). [`DhTable::to_mimic_chain`](crate::DhTable::to_mimic_chain) takes such paths.
+    #[error(
+        "joint `{joint}` on the path mimics joint `{mimics}`, which a chain of independent joints cannot \
+         follow: take the table's mimic chain (DhTable::to_mimic_chain)"
+    )]
     MimicJoint {
         /// The mimic joint's name.
         joint: String,
         /// The joint it follows.
         mimics: String,
     },
+    /// A mimic joint on the path follows nothing a chain can follow.
+    #[error("joint `{joint}` on the path mimics `{mimics}`, but {reason}")]
+    InvalidMimic {
+        /// The mimic joint's name.
+        joint: String,
+        /// The joint its `<mimic>` tag names.
+        mimics: String,
+        /// `"its mimic tags form a loop"`, `"the joint it follows is not revolute, continuous or
+        /// prismatic"` or `"the joint it mimics is missing"`.
+        reason: &'static str,
+    },
     /// A number of a joint on the path is NaN or infinite (limits may be infinite: that means no limit).
     #[error("joint `{joint}`: {field} is not finite")]
     NonFinite {
         /// The joint's name.
         joint: String,
-        /// `"origin xyz"`, `"origin rpy"`, `"axis"`, `"limit lower"` or `"limit upper"`.
+        /// `"origin xyz"`, `"origin rpy"`, `"axis"`, `"limit lower"`, `"limit upper"`, `"mimic multiplier"`
+        /// or `"mimic offset"`.
         field: &'static str,
     },
     /// A movable joint's axis is the zero vector.

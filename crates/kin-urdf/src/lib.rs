@@ -6,11 +6,14 @@ mod convert;
 mod dyn_chain;
 mod error;
 mod export;
+mod mimic;
 mod model;
+mod read;
 
 pub use convert::{ConvertOptions, DhTable, LinkOffset};
 pub use error::UrdfError;
 pub use export::{ExportNames, to_urdf, to_urdf_named};
+pub use mimic::{Coupling, Mimic, MimicChain, RowSource};
 pub use model::{Urdf, UrdfPath};
 
 use kin_core::{Chain, DynChain};

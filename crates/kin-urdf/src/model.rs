@@ -5,7 +5,7 @@ use std::collections::{HashMap, HashSet};
 use kin_core::{JointKind, Limits};
 use nalgebra::{Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::UrdfError;
+use crate::{Coupling, Mimic, RowSource, UrdfError};
 
 /// What a URDF joint's value does, as kept for a joint on a path.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -29,7 +29,15 @@ struct RawJoint {
     axis: [f64; 3],
     lower: f64,
     upper: f64,
-    mimic: Option<String>,
+    mimic: Option<RawMimic>,
+}
+
+/// A `<mimic>` tag as read.
+#[derive(Debug, Clone)]
+struct RawMimic {
+    joint: String,
+    multiplier: f64,
+    offset: f64,
 }
 
 /// A parsed URDF robot description: its links and joints, ready to extract serial paths from.
@@ -57,6 +65,10 @@ pub struct Urdf {
     /// For each child link, the joints that name it as their child (more than one is an error, found
     /// when a path runs through that link).
     parents: HashMap<String, Vec<usize>>,
+    /// Each joint name's first joint.
+    joint_index: HashMap<String, usize>,
+    /// What was read leniently or left out (see [`Urdf::warnings`]).
+    warnings: Vec<String>,
 }
 
 /// One step of a path: a joint (fixed or movable) and the link it leads to.
@@ -68,6 +80,9 @@ pub(crate) struct Step {
     pub origin: Isometry3<f64>,
     pub motion: Motion,
 }
+
+/// The joints of a path, validated, and how its movable joints follow its coordinates.
+type Steps = (Vec<Step>, Coupling);
 
 /// The serial path from a base link down to a tip link of a [`Urdf`], with every joint on it
 /// validated.
@@ -104,6 +119,7 @@ pub struct UrdfPath {
     pub(crate) base: String,
     pub(crate) tip: String,
     pub(crate) steps: Vec<Step>,
+    pub(crate) coupling: Coupling,
 }
 
 fn kind_name(kind: &urdf_rs::JointType) -> &'static str {
@@ -130,6 +146,15 @@ impl Urdf {
 
     /// Parses a URDF document.
     ///
+    /// What kinematics uses (links, joints, their origins, axes, limits and mimic tags) is read
+    /// strictly. What it does not use is read as tolerantly as ROS's urdfdom reads it, and what had to be
+    /// left out or ignored is listed in [`Urdf::warnings`]:
+    /// - a document the strict `urdf-rs` parser refuses is read again without its `<visual>`,
+    ///   `<collision>` and top-level `<material>` elements (an empty `<texture />` in a visual material,
+    ///   which urdfdom accepts, is the common case);
+    /// - a `<mimic>` tag naming no joint of the document is ignored: its joint moves on its own (as
+    ///   urdfdom and Pinocchio without mimic support read it).
+    ///
     /// XML entity definitions (`<!ENTITY>` in a DOCTYPE) are not supported by the parser and are refused
     /// as malformed, so entity-expansion bombs cannot expand.
     ///
@@ -141,7 +166,7 @@ impl Urdf {
         if xml.len() > Self::MAX_BYTES {
             return Err(UrdfError::TooLarge { bytes: xml.len(), limit: Self::MAX_BYTES });
         }
-        let robot = urdf_rs::read_from_string(xml).map_err(|e| UrdfError::Xml { message: e.to_string() })?;
+        let (robot, mut warnings) = crate::read::robot(xml)?;
         let links: Vec<String> = robot.links.iter().map(|l| l.name.clone()).collect();
         let mut link_set = HashSet::with_capacity(links.len());
         for link in &links {
@@ -162,14 +187,46 @@ impl Urdf {
                 axis: j.axis.xyz.0,
                 lower: j.limit.lower,
                 upper: j.limit.upper,
-                mimic: j.mimic.map(|m| m.joint),
+                mimic: j.mimic.map(|m| RawMimic {
+                    joint: m.joint,
+                    multiplier: m.multiplier.unwrap_or(1.0),
+                    offset: m.offset.unwrap_or(0.0),
+                }),
             })
             .collect::<Vec<_>>();
         let mut parents: HashMap<String, Vec<usize>> = HashMap::new();
+        let mut joint_index = HashMap::with_capacity(joints.len());
         for (i, j) in joints.iter().enumerate() {
             parents.entry(j.child.clone()).or_default().push(i);
+            joint_index.entry(j.name.clone()).or_insert(i);
         }
-        Ok(Urdf { name: robot.name, links, link_set, joints, parents })
+        let mut joints = joints;
+        for j in &mut joints {
+            if let Some(m) = j.mimic.take_if(|m| !joint_index.contains_key(&m.joint)) {
+                warnings.push(format!(
+                    "joint `{}` mimics `{}`, which is not a joint of the document: the mimic tag is ignored and \
+                     the joint moves on its own",
+                    j.name, m.joint
+                ));
+            }
+        }
+        Ok(Urdf { name: robot.name, links, link_set, joints, parents, joint_index, warnings })
+    }
+
+    /// What [`Urdf::parse`] read leniently or left out, one sentence each, in the order found: elements
+    /// kinematics does not use that the strict parser refused, and mimic tags naming no joint. Empty
+    /// for a document read as it is.
+    ///
+    /// ```
+    /// let xml = r#"<robot name="r"><link name="a"><visual><geometry><box size="1 1 1"/></geometry>
+    ///     <material name="m"><texture/></material></visual></link></robot>"#;
+    /// let urdf = kin_urdf::Urdf::parse(xml)?;
+    /// assert_eq!(urdf.warnings().len(), 1);
+    /// assert!(urdf.warnings()[0].contains("1 <visual>"));
+    /// # Ok::<(), kin_urdf::UrdfError>(())
+    /// ```
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
     }
 
     /// The robot's name (the `name` attribute of `<robot>`).
@@ -200,8 +257,13 @@ impl Urdf {
     /// [`UrdfError::UnknownLink`] if either link is not declared, [`UrdfError::TipNotBelowBase`] if `tip`
     /// does not descend from `base`, [`UrdfError::MultipleParents`] or [`UrdfError::KinematicLoop`] if the
     /// joints above `tip` do not form a tree, and for a joint on the path:
-    /// [`UrdfError::UnsupportedJoint`] (floating, planar, spherical), [`UrdfError::MimicJoint`],
-    /// [`UrdfError::NonFinite`], [`UrdfError::ZeroAxis`], [`UrdfError::InvertedLimits`].
+    /// [`UrdfError::UnsupportedJoint`] (floating, planar, spherical), [`UrdfError::NonFinite`],
+    /// [`UrdfError::ZeroAxis`], [`UrdfError::InvertedLimits`], and for a mimic joint on it
+    /// [`UrdfError::InvalidMimic`] (and the errors above for the joint it follows, when that is off the
+    /// path).
+    ///
+    /// A mimic joint on the path follows its master ([`UrdfPath::coupling`]); the master may lie off
+    /// the path, and is then a coordinate of the path all the same.
     ///
     /// `base == tip` is a valid path without joints.
     pub fn path(&self, base: &str, tip: &str) -> Result<UrdfPath, UrdfError> {
@@ -236,9 +298,79 @@ impl Urdf {
                 return Err(UrdfError::KinematicLoop { link: current.to_owned() });
             }
         }
-        let steps = up.into_iter().rev().map(step).collect::<Result<Vec<_>, _>>()?;
-        Ok(UrdfPath { base: base.to_owned(), tip: tip.to_owned(), steps })
+        up.reverse();
+        let (steps, coupling) = self.steps(&up)?;
+        Ok(UrdfPath { base: base.to_owned(), tip: tip.to_owned(), steps, coupling })
     }
+
+    /// The path's joints validated, and the coupling of its movable joints to its coordinates.
+    fn steps(&self, joints: &[&RawJoint]) -> Result<Steps, UrdfError> {
+        let mut steps = Vec::with_capacity(joints.len());
+        let mut coupling = Coupling { names: Vec::new(), kinds: Vec::new(), limits: Vec::new(), rows: Vec::new() };
+        let mut index: HashMap<&str, usize> = HashMap::new();
+        for &j in joints {
+            let s = step(j)?;
+            if matches!(s.motion, Motion::Moving { .. }) {
+                let (source, multiplier, offset) = match self.mimic(j)? {
+                    None => (s.clone(), 1.0, 0.0),
+                    Some(Mimic { master, multiplier, offset }) => {
+                        let master = self.joint_index.get(&master).map(|&i| &self.joints[i]);
+                        let master = master.ok_or_else(|| invalid_mimic(j, "the joint it mimics is missing"))?;
+                        (step(master)?, multiplier, offset)
+                    }
+                };
+                let Motion::Moving { kind, limits, .. } = source.motion else {
+                    return Err(invalid_mimic(j, "the joint it follows is not revolute, continuous or prismatic"));
+                };
+                let name = match self.joint_index.get(&source.joint) {
+                    Some(&i) => self.joints[i].name.as_str(),
+                    None => j.name.as_str(),
+                };
+                let coordinate = *index.entry(name).or_insert_with(|| {
+                    coupling.names.push(source.joint.clone());
+                    coupling.kinds.push(kind);
+                    coupling.limits.push(limits);
+                    coupling.names.len() - 1
+                });
+                coupling.rows.push(RowSource { joint: j.name.clone(), coordinate, multiplier, offset });
+            }
+            steps.push(s);
+        }
+        Ok((steps, coupling))
+    }
+
+    /// What joint `j` follows, if it mimics one: its tags followed to a joint that mimics none, their
+    /// factors composed (`q_j = k1 (k2 q_m + c2) + c1`).
+    fn mimic(&self, j: &RawJoint) -> Result<Option<Mimic>, UrdfError> {
+        let Some(first) = &j.mimic else { return Ok(None) };
+        let (mut multiplier, mut offset) = (1.0, 0.0);
+        let mut seen = HashSet::from([j.name.as_str()]);
+        let mut tag = first;
+        loop {
+            if !tag.multiplier.is_finite() {
+                return Err(UrdfError::NonFinite { joint: j.name.clone(), field: "mimic multiplier" });
+            }
+            if !tag.offset.is_finite() {
+                return Err(UrdfError::NonFinite { joint: j.name.clone(), field: "mimic offset" });
+            }
+            offset += multiplier * tag.offset;
+            multiplier *= tag.multiplier;
+            let master = self.joint_index.get(&tag.joint).map(|&i| &self.joints[i]);
+            let master = master.ok_or_else(|| invalid_mimic(j, "the joint it mimics is missing"))?;
+            if !seen.insert(master.name.as_str()) {
+                return Err(invalid_mimic(j, "its mimic tags form a loop"));
+            }
+            match &master.mimic {
+                Some(next) => tag = next,
+                None => return Ok(Some(Mimic { master: master.name.clone(), multiplier, offset })),
+            }
+        }
+    }
+}
+
+fn invalid_mimic(j: &RawJoint, reason: &'static str) -> UrdfError {
+    let mimics = j.mimic.as_ref().map(|m| m.joint.clone()).unwrap_or_default();
+    UrdfError::InvalidMimic { joint: j.name.clone(), mimics, reason }
 }
 
 /// Validates one joint of a path and keeps what the kinematics need.
@@ -262,9 +394,6 @@ fn step(j: &RawJoint) -> Result<Step, UrdfError> {
     let motion = match kind {
         None => Motion::Fixed,
         Some(kind) => {
-            if let Some(mimics) = &j.mimic {
-                return Err(UrdfError::MimicJoint { joint: j.name.clone(), mimics: mimics.clone() });
-            }
             let axis = Vector3::from(j.axis);
             if !axis.iter().all(|x| x.is_finite()) {
                 return Err(non_finite("axis"));
@@ -307,8 +436,9 @@ impl UrdfPath {
         &self.tip
     }
 
-    /// The number of movable (revolute, continuous and prismatic) joints on the path: the `N` of its
-    /// chain.
+    /// The number of movable (revolute, continuous and prismatic) joints on the path, mimic joints
+    /// included: the `N` of its chain, and the number of rows of its table. The number of coordinates
+    /// (fewer, when a mimic joint follows another joint on the path) is [`Coupling::dof`].
     pub fn dof(&self) -> usize {
         self.steps.iter().filter(|s| matches!(s.motion, Motion::Moving { .. })).count()
     }
@@ -327,6 +457,12 @@ impl UrdfPath {
     /// for bounds that are infinite.
     pub fn limits(&self) -> Vec<Limits<f64>> {
         self.moving().map(|(.., limits)| limits).collect()
+    }
+
+    /// How the movable joints follow the path's coordinates: the identity unless a mimic joint lies on
+    /// the path (see [`Coupling`]).
+    pub fn coupling(&self) -> &Coupling {
+        &self.coupling
     }
 
     /// The links on the path, from the base to the tip.
