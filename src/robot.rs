@@ -6,9 +6,17 @@ use std::path::Path;
 
 use kin_core::robot_file::{RobotFile, RobotFileError};
 use kin_core::{DynChain, JointKind, KinError, Limits, with_chain};
-use kin_urdf::{ExportNames, Urdf, UrdfError};
+use kin_urdf::{Coupling, ExportNames, Urdf, UrdfError};
+use nalgebra::{DMatrix, Dyn, Isometry3, IsometryMatrix3, Matrix, StorageMut};
 
 /// A named chain sized at run time: the chain, the robot's name and one name per joint.
+///
+/// A URDF path with mimic joints on it (grippers' fingers: joints whose value is `multiplier *
+/// q_master + offset`) keeps one chain row per movable joint and the [`Coupling`] of the rows to the
+/// path's coordinates, the masters (see [`Robot::mimic`]). The robot's own kinematics ([`Robot::fk`],
+/// [`Robot::jacobian`], [`Robot::link_frames`], [`Robot::within_limits`]) take the coordinates, as
+/// Pinocchio's model of the URDF does; [`Robot::chain`] takes one value per row. Without mimic joints
+/// the two are the same.
 ///
 /// `Display` prints its modified-DH table, limits, base and tool.
 ///
@@ -26,6 +34,10 @@ pub struct Robot {
     name: String,
     joint_names: Vec<String>,
     chain: DynChain<f64>,
+    /// How the rows follow the coordinates, when a mimic joint is on the path.
+    mimic: Option<Coupling>,
+    /// What the URDF reader read leniently or left out.
+    warnings: Vec<String>,
 }
 
 /// Why a robot could not be loaded. Each variant names the file or robot it concerns.
@@ -93,7 +105,7 @@ impl Robot {
                 found: joint_names.len(),
             });
         }
-        Ok(Robot { name: name.to_owned(), joint_names, chain })
+        Ok(Robot { name: name.to_owned(), joint_names, chain, mimic: None, warnings: Vec::new() })
     }
 
     /// The robot's name.
@@ -101,14 +113,165 @@ impl Robot {
         &self.name
     }
 
-    /// One name per joint, in chain order.
+    /// One name per joint (row) of the chain, in chain order: mimic joints included.
     pub fn joint_names(&self) -> &[String] {
         &self.joint_names
     }
 
-    /// The chain.
+    /// The chain: one row per movable joint, mimic joints included, each moving on its own. For a robot
+    /// with mimic joints ([`Robot::mimic`]) its `q` is the rows' values ([`Robot::joint_values`] makes
+    /// them from the coordinates); the robot's own kinematics take the coordinates.
     pub fn chain(&self) -> &DynChain<f64> {
         &self.chain
+    }
+
+    /// The chain, for what needs every row to move on its own (an IK solver of kin-ik, a robot file,
+    /// calibration).
+    ///
+    /// # Errors
+    /// [`UrdfError::MimicJoint`], naming the first mimic joint and its master, for a robot with mimic
+    /// joints: its rows do not move on their own.
+    ///
+    /// ```
+    /// let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/urdf/panda.urdf"))?;
+    /// let hand = kin::Robot::from_urdf_str(&xml, Some("panda_link0"), Some("panda_hand_tcp"))?;
+    /// assert_eq!(hand.independent_chain()?.dof(), 7);
+    /// let finger = kin::Robot::from_urdf_str(&xml, Some("panda_link0"), Some("panda_rightfinger"))?;
+    /// assert!(matches!(finger.independent_chain(), Err(kin_urdf::UrdfError::MimicJoint { .. })));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn independent_chain(&self) -> Result<&DynChain<f64>, UrdfError> {
+        match self.mimic.as_ref().and_then(|c| c.mimics().next()) {
+            Some((joint, master, ..)) => {
+                Err(UrdfError::MimicJoint { joint: joint.to_owned(), mimics: master.to_owned() })
+            }
+            None => Ok(&self.chain),
+        }
+    }
+
+    /// How the chain's rows follow the robot's coordinates, for a URDF path with mimic joints on it;
+    /// `None` when every row is its own coordinate.
+    pub fn mimic(&self) -> Option<&Coupling> {
+        self.mimic.as_ref()
+    }
+
+    /// What the URDF reader read leniently or left out ([`Urdf::warnings`]); empty for other robots.
+    pub fn warnings(&self) -> &[String] {
+        &self.warnings
+    }
+
+    /// The number of coordinates: the length of `q` for the robot's kinematics (the chain's joints,
+    /// less the mimic joints that follow a joint on the path).
+    pub fn dof(&self) -> usize {
+        self.mimic.as_ref().map_or_else(|| self.chain.dof(), Coupling::dof)
+    }
+
+    /// The coordinates' names, in the order of `q`: the joint names, or for a robot with mimic joints
+    /// the joints they follow in their place.
+    pub fn coordinate_names(&self) -> &[String] {
+        self.mimic.as_ref().map_or(&self.joint_names, |c| &c.names)
+    }
+
+    /// The chain's joint values (one per row) at the coordinates `q`: `q` itself without mimic joints.
+    ///
+    /// # Errors
+    /// [`KinError::LengthMismatch`] unless `q` has [`Robot::dof`] values.
+    pub fn joint_values(&self, q: &[f64]) -> Result<Vec<f64>, KinError> {
+        match &self.mimic {
+            Some(c) => c.joint_values(q),
+            None if q.len() == self.chain.dof() => Ok(q.to_vec()),
+            None => Err(KinError::LengthMismatch { what: "q", expected: self.chain.dof(), found: q.len() }),
+        }
+    }
+
+    /// The tool pose at the coordinates `q` ([`DynChain::fk`] after the mimic joints follow). Allocates
+    /// nothing; a non-finite coordinate gives a non-finite pose, as [`DynChain::fk`].
+    ///
+    /// # Errors
+    /// [`KinError::LengthMismatch`] unless `q` has [`Robot::dof`] values.
+    ///
+    /// ```
+    /// let xml = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/urdf/panda.urdf"))?;
+    /// let left = kin::Robot::from_urdf_str(&xml, Some("panda_link0"), Some("panda_leftfinger"))?;
+    /// let right = kin::Robot::from_urdf_str(&xml, Some("panda_link0"), Some("panda_rightfinger"))?;
+    /// // The right finger's joint follows the left's: both robots take the same 8 coordinates.
+    /// assert_eq!(right.coordinate_names()[7], "panda_finger_joint1");
+    /// let q = [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8, 0.04];
+    /// let gap = left.fk(&q)?.inverse() * right.fk(&q)?;
+    /// assert!((gap.translation.vector.norm() - 0.08).abs() < 1e-12); // opened 2 x 4 cm
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn fk(&self, q: &[f64]) -> Result<Isometry3<f64>, KinError> {
+        match &self.mimic {
+            Some(c) => c.fk(&self.chain, q),
+            None => self.chain.fk(q),
+        }
+    }
+
+    /// [`Robot::fk`] with the rotation as a matrix.
+    ///
+    /// # Errors
+    /// As [`Robot::fk`].
+    pub fn fk_matrix(&self, q: &[f64]) -> Result<IsometryMatrix3<f64>, KinError> {
+        match &self.mimic {
+            Some(c) => c.fk_matrix(&self.chain, q),
+            None => self.chain.fk_matrix(q),
+        }
+    }
+
+    /// Every row's frame in the world at the coordinates `q`, in chain order (the tool not applied).
+    ///
+    /// # Errors
+    /// As [`Robot::fk`].
+    pub fn link_frames(&self, q: &[f64]) -> Result<Vec<Isometry3<f64>>, KinError> {
+        match &self.mimic {
+            Some(c) => c.link_frames(&self.chain, q),
+            None => self.chain.link_frames(q),
+        }
+    }
+
+    /// The world-frame geometric Jacobian of the tool origin at the coordinates `q`, rows `(vx, vy, vz,
+    /// wx, wy, wz)`, one column per coordinate: a mimic joint's column, times its multiplier, adds into
+    /// its master's. Written into `out` (6 x [`Robot::dof`], any strides); allocates nothing.
+    ///
+    /// # Errors
+    /// As [`Robot::fk`], and [`KinError::LengthMismatch`] for an `out` of another shape.
+    pub fn jacobian_into<S: StorageMut<f64, Dyn, Dyn>>(
+        &self,
+        q: &[f64],
+        out: &mut Matrix<f64, Dyn, Dyn, S>,
+    ) -> Result<(), KinError> {
+        match &self.mimic {
+            Some(c) => c.jacobian_into(&self.chain, q, out),
+            None => self.chain.jacobian_into(q, out),
+        }
+    }
+
+    /// [`Robot::jacobian_into`] into a new 6 x [`Robot::dof`] matrix.
+    ///
+    /// # Errors
+    /// As [`Robot::fk`].
+    pub fn jacobian(&self, q: &[f64]) -> Result<DMatrix<f64>, KinError> {
+        let mut out = DMatrix::zeros(6, self.dof());
+        self.jacobian_into(q, &mut out)?;
+        Ok(out)
+    }
+
+    /// Whether every coordinate is within its limits (a mimic joint's own limits are not checked, as
+    /// in Pinocchio).
+    ///
+    /// # Errors
+    /// [`KinError::LengthMismatch`] unless `q` has [`Robot::dof`] values.
+    pub fn within_limits(&self, q: &[f64]) -> Result<bool, KinError> {
+        match &self.mimic {
+            Some(c) => c.within_limits(q),
+            None => self.chain.within_limits(q),
+        }
+    }
+
+    /// The middle of every coordinate's range (0 for a continuous one).
+    pub fn limit_centres(&self) -> Vec<f64> {
+        self.mimic.as_ref().map_or_else(|| self.chain.limit_centres(), Coupling::limit_centres)
     }
 
     /// The robot `spec` names: a built-in robot (`excavator`, `panda`, `ur5`, `puma560`, `stanford`),
@@ -157,14 +320,22 @@ impl Robot {
     }
 
     /// The robot of a URDF document, from `base` to `tip` (as [`Robot::load`]); the joints keep the
-    /// URDF's names, and the robot its `name`.
+    /// URDF's names, and the robot its `name`. Mimic joints on the path follow their masters
+    /// ([`Robot::mimic`]); what the reader left out is in [`Robot::warnings`].
     ///
     /// # Errors
     /// The [`UrdfError`] of parsing, finding the path or converting it.
     pub fn from_urdf_str(xml: &str, base: Option<&str>, tip: Option<&str>) -> Result<Robot, UrdfError> {
         let urdf = Urdf::parse(xml)?;
         let table = urdf.path_or_serial(base, tip)?.table()?;
-        Ok(Robot { name: urdf.name().to_owned(), chain: table.to_dyn_chain()?, joint_names: table.names })
+        let (chain, coupling) = table.to_mimic_chain()?.into_parts();
+        Ok(Robot {
+            name: urdf.name().to_owned(),
+            chain,
+            joint_names: table.names,
+            mimic: (!coupling.is_identity()).then_some(coupling),
+            warnings: urdf.warnings().to_vec(),
+        })
     }
 
     /// The robot of a robot file.
@@ -176,10 +347,13 @@ impl Robot {
             name: file.name.clone(),
             joint_names: file.joint_names().into_iter().map(String::from).collect(),
             chain: file.to_dyn_chain()?,
+            mimic: None,
+            warnings: Vec::new(),
         })
     }
 
-    /// The robot file of this robot.
+    /// The robot file of this robot: its chain, every row independent (a robot file has no mimic
+    /// joints).
     pub fn to_robot_file(&self) -> RobotFile {
         let names: Vec<&str> = self.joint_names.iter().map(String::as_str).collect();
         with_chain!(&self.chain, c => {
@@ -189,7 +363,8 @@ impl Robot {
         })
     }
 
-    /// The robot as a URDF document (`kin_urdf::to_urdf_named`), joints named as here.
+    /// The robot as a URDF document (`kin_urdf::to_urdf_named`), joints named as here, every row
+    /// independent (the export writes no mimic tags).
     pub fn to_urdf(&self) -> String {
         let names = &self.joint_names;
         with_chain!(&self.chain, c => {
@@ -265,6 +440,9 @@ impl fmt::Display for Robot {
                 theta,
                 limits
             )?;
+        }
+        for (joint, master, multiplier, offset) in self.mimic.iter().flat_map(Coupling::mimics) {
+            writeln!(f, "mimic: {joint} = {multiplier} * {master} + {offset}")?;
         }
         pose(f, "base (frame {0} in the world)", self.chain.base())?;
         pose(f, &format!("tool (in frame {{{}}})", self.chain.dof()), self.chain.tool())

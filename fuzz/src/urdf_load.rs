@@ -64,6 +64,10 @@ fn load<T: RealField + Copy, const N: usize>(path: &UrdfPath) -> Option<Chain<T,
             assert_eq!(N, path.dof(), "{e} before the joint count was checked");
             None
         }
+        Err(UrdfError::MimicJoint { .. }) => {
+            assert!(!path.coupling().is_identity(), "MimicJoint for a path without mimic joints");
+            None
+        }
         Err(e) => panic!("load_chain of a valid path failed with {e:?}"),
     }
 }

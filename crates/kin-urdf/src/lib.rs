@@ -36,7 +36,9 @@ use nalgebra::RealField;
 ///
 /// # Errors
 /// [`UrdfError::Xml`] for text that is not a URDF, [`UrdfError::JointCount`] (saying how many joints
-/// there are) if `N` is wrong, and the errors of [`Urdf::path`] and [`DhTable::to_chain`].
+/// there are) if `N` is wrong, [`UrdfError::MimicJoint`] for a path with a mimic joint on it (whose
+/// kinematics [`DhTable::to_mimic_chain`] gives), and the errors of [`Urdf::path`] and
+/// [`DhTable::to_chain`].
 ///
 /// ```
 /// use nalgebra::SVector;

@@ -96,7 +96,7 @@ impl Coupling {
 
     /// Writes each row's joint value for the coordinates `q` into `out`:
     /// `out[r] = multiplier_r * q[coordinate_r] + offset_r`. Allocates nothing. Non-finite values pass
-    /// through (the chain's kinematics refuse them).
+    /// through.
     ///
     /// # Errors
     /// [`KinError::LengthMismatch`] (`"q"`, `"out"`) unless `q` has [`Coupling::dof`] values and `out`
@@ -128,11 +128,11 @@ impl Coupling {
         Ok((values, self.rows.len()))
     }
 
-    /// The tool pose of `chain` (the table's rows) at the coordinates `q`. Allocates nothing.
+    /// The tool pose of `chain` (the table's rows) at the coordinates `q`. Allocates nothing; a
+    /// non-finite coordinate gives a non-finite pose, as [`DynChain::fk`].
     ///
     /// # Errors
-    /// [`KinError::LengthMismatch`] for a `q` of the wrong length or a chain of another row count, and
-    /// the chain's errors (non-finite values).
+    /// [`KinError::LengthMismatch`] for a `q` of the wrong length or a chain of another row count.
     pub fn fk(&self, chain: &DynChain<f64>, q: &[f64]) -> Result<Isometry3<f64>, KinError> {
         let (values, n) = self.stack_values(chain, q)?;
         chain.fk(&values[..n])

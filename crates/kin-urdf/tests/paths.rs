@@ -20,13 +20,15 @@ fn floats(v: &Value) -> Vec<f64> {
     v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect()
 }
 
-/// What one reference file gave: paths checked, worst FK and Jacobian errors, files with warnings.
+/// What one reference file gave: paths checked, worst FK and Jacobian errors (and the worst of either
+/// on the ill-conditioned paths), files with warnings, samples that disagree.
 #[derive(Debug, Default)]
 struct Summary {
     paths: usize,
     mimic_paths: usize,
     fk: f64,
     jacobian: f64,
+    ill_conditioned: f64,
     warned: Vec<String>,
     failed: Vec<String>,
 }
@@ -75,8 +77,12 @@ fn check(reference: &Path, dir: &Path) -> Summary {
                 if fk >= bound || jac >= bound || own >= 1e-9 {
                     summary.failed.push(format!("{what}: FK {fk:.1e}, Jacobian {jac:.1e}, URDF product {own:.1e}"));
                 }
-                summary.fk = summary.fk.max(fk);
-                summary.jacobian = summary.jacobian.max(jac);
+                if ILL_CONDITIONED.contains(&(name, tip)) {
+                    summary.ill_conditioned = summary.ill_conditioned.max(fk).max(jac);
+                } else {
+                    summary.fk = summary.fk.max(fk);
+                    summary.jacobian = summary.jacobian.max(jac);
+                }
             }
             summary.paths += 1;
         }
