@@ -18,8 +18,8 @@ unbounded ones in [-pi, pi]; every other joint of the model at its neutral value
   T  the leaf link's pose in the root link's frame, 16 numbers row-major
   J  6 x n geometric Jacobian of the leaf link's origin in the root link's frame, rows (vx vy vz wx wy wz),
      one column per coordinate: Pinocchio's, checked here against central differences of its FK.
-Pinocchio 4.1's mimic support refuses a file whose mimic joint comes before its master in the tree
-("The parent joint of the mimic joint is not in the kinematic tree"); such a file is loaded without
+Pinocchio 4.1's mimic support refuses a file whose mimic joint it meets before its master (a master in
+another branch, or none: "The parent joint of the mimic joint is not in the kinematic tree"); such a file is loaded without
 mimic support (every joint independent) and the mimic joints are set here, `q = multiplier * q_master +
 offset`, their Jacobian columns added into the master's times the multiplier: the file's entry says
 `"mimic": "generator"`. Files Pinocchio cannot load at all are listed under "refused" with its message.
