@@ -184,9 +184,16 @@ def main():
             entry["paths"].append(
                 {"base": root, "tip": leaf, "movable": movable, "coordinates": coords, "samples": samples}
             )
+    # One path a line, so that a regenerated file diffs path by path.
     with open(out_file, "w") as f:
-        json.dump(result, f, separators=(",", ":"))
-        f.write("\n")
+        head = {k: v for k, v in result.items() if k != "files"}
+        f.write(json.dumps(head, separators=(",", ":"))[:-1] + ',"files":[\n')
+        for i, entry in enumerate(result["files"]):
+            rest = {k: v for k, v in entry.items() if k != "paths"}
+            f.write(json.dumps(rest, separators=(",", ":"))[:-1] + ',"paths":[\n')
+            f.write(",\n".join(json.dumps(p, separators=(",", ":")) for p in entry["paths"]))
+            f.write("\n]}" + ("," if i + 1 < len(result["files"]) else "") + "\n")
+        f.write("]}\n")
     print(sum(len(e["paths"]) for e in result["files"]), "paths;", sum("refused" in e for e in result["files"]), "files refused")
 
 
