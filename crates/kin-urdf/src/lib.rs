@@ -6,11 +6,14 @@ mod convert;
 mod dyn_chain;
 mod error;
 mod export;
+mod mimic;
 mod model;
+mod read;
 
 pub use convert::{ConvertOptions, DhTable, LinkOffset};
 pub use error::UrdfError;
 pub use export::{ExportNames, to_urdf, to_urdf_named};
+pub use mimic::{Coupling, Mimic, MimicChain, RowSource};
 pub use model::{Urdf, UrdfPath};
 
 use kin_core::{Chain, DynChain};
@@ -33,7 +36,9 @@ use nalgebra::RealField;
 ///
 /// # Errors
 /// [`UrdfError::Xml`] for text that is not a URDF, [`UrdfError::JointCount`] (saying how many joints
-/// there are) if `N` is wrong, and the errors of [`Urdf::path`] and [`DhTable::to_chain`].
+/// there are) if `N` is wrong, [`UrdfError::MimicJoint`] for a path with a mimic joint on it (whose
+/// kinematics [`DhTable::to_mimic_chain`] gives), and the errors of [`Urdf::path`] and
+/// [`DhTable::to_chain`].
 ///
 /// ```
 /// use nalgebra::SVector;
