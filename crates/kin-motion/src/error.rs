@@ -144,6 +144,14 @@ pub enum RetimeError {
         /// Its path parameter.
         s: f64,
     },
+    /// The duration over `dt` asks for more than [`MAX_SAMPLES`](crate::MAX_SAMPLES) samples.
+    #[error("a duration of {duration} s sampled every {dt} s is too many samples")]
+    TooManySamples {
+        /// The motion's duration.
+        duration: f64,
+        /// The sampling period given.
+        dt: f64,
+    },
     /// The path speed is zero on a whole grid interval: the motion would take forever.
     #[error("the path speed is zero on [{s0}, {s1}]: the motion cannot go on")]
     Stalled {

@@ -118,10 +118,10 @@ fn knot_slopes(y: &[f64], h: f64, slope: &mut [f64], scratch: &mut [f64]) {
         }
         3 => {
             // The parabola through the three points, as scipy does for not-a-knot ends.
-            let (y0, y1, y2) = (y[0], y[1], y[2]);
-            slope[0] = (-3.0 * y0 + 4.0 * y1 - y2) / (2.0 * h);
-            slope[1] = (y2 - y0) / (2.0 * h);
-            slope[2] = (y0 - 4.0 * y1 + 3.0 * y2) / (2.0 * h);
+            let (d0, d1) = (d(0), d(1));
+            slope[0] = 0.5 * (3.0 * d0 - d1);
+            slope[1] = 0.5 * (d0 + d1);
+            slope[2] = 0.5 * (3.0 * d1 - d0);
         }
         _ => {
             // Interior rows m_{i-1} + 4 m_i + m_{i+1} = 3 (d_{i-1} + d_i); not-a-knot ends

@@ -1,0 +1,216 @@
+//! The limits as constraints on each grid interval, tightened so that they hold between gridpoints.
+//!
+//! On interval `[s_i, s_{i+1}]` (length `D`) the path acceleration `u = s̈` is constant, so `x = ṡ²`
+//! is linear in `s`: `x(s) = x_i + 2 u (s - s_i)`. The joint velocity is `q'(s) ṡ` and the joint
+//! acceleration `f(s) = q''(s) x(s) + q'(s) u`.
+//!
+//! Both are enforced at the interval's ends, at both sides of each breakpoint inside it and at
+//! `PARTS - 1` evenly spaced points between (all linear in `(x_i, u)`); between those points they are
+//! smooth, and a smooth `g` on a stretch
+//! of length `d` exceeds its chord (so the larger of its end values) by at most `sup|g''| d² / 8`.
+//! Each point's constraint carries that margin, bounded from the path's derivatives (`sup|q'|` and
+//! `sup|q''|` from the end values plus the same chord bound, `sup|q'''|` and `sup|q''''|` from
+//! [`JointPath::derivative_bounds`]) and linear in `(x_i, |u|)` because `x(s) <= x_i + 2 D |u|`:
+//!
+//! - Velocity, squared: `g = q'² x`, `g'' = 2 (q''² + q' q''') x + 8 q' q'' u`.
+//! - Acceleration: `g = f`, `g'' = q'''' x + 5 q''' u`.
+//!
+//! `|u|` is split into two half-planes, one for each sign of `u`. So the limits hold on the whole
+//! interval, not only at the gridpoints.
+
+use crate::lp2::HalfPlane;
+use crate::{JointLimits, JointPath, RetimeError};
+
+/// Each smooth stretch of an interval is cut into this many parts, whose ends carry the constraints:
+/// the chord margins shrink with the square of a part's length.
+const PARTS: usize = 3;
+
+/// The constraints of every grid interval.
+#[derive(Debug, Clone)]
+pub(crate) struct IntervalConstraints {
+    /// Per gridpoint: the largest `x = ṡ²` the velocity limits allow there (`inf` if none).
+    pub cap: Vec<f64>,
+    /// Per interval: half-planes in `(x_i, u_i)`, `planes[start[i]..start[i + 1]]`.
+    pub planes: Vec<HalfPlane>,
+    pub start: Vec<usize>,
+}
+
+impl IntervalConstraints {
+    pub fn planes(&self, interval: usize) -> &[HalfPlane] {
+        &self.planes[self.start[interval]..self.start[interval + 1]]
+    }
+}
+
+/// Scratch rows for one evaluation of the path.
+struct Rows {
+    q: Vec<f64>,
+    dq: Vec<f64>,
+    ddq: Vec<f64>,
+    d3: Vec<f64>,
+    d4: Vec<f64>,
+}
+
+/// The points of one interval where `f` is enforced: offsets `tau` from `s_i`, and `q'`, `q''` there
+/// (`dof` values a point, flat).
+struct Points {
+    tau: Vec<f64>,
+    dq: Vec<f64>,
+    ddq: Vec<f64>,
+}
+
+impl Points {
+    fn clear(&mut self) {
+        self.tau.clear();
+        self.dq.clear();
+        self.ddq.clear();
+    }
+}
+
+/// Builds the constraints of every interval of `grid` (strictly increasing, inside the path's domain).
+pub(crate) fn build<P: JointPath + ?Sized>(
+    path: &P,
+    limits: &JointLimits,
+    grid: &[f64],
+) -> Result<IntervalConstraints, RetimeError> {
+    let n = path.dof();
+    let breaks = path.breakpoints();
+    let mut rows = Rows { q: vec![0.0; n], dq: vec![0.0; n], ddq: vec![0.0; n], d3: vec![0.0; n], d4: vec![0.0; n] };
+    let intervals = grid.len() - 1;
+    let mut out = IntervalConstraints {
+        cap: Vec::with_capacity(intervals),
+        planes: Vec::with_capacity(intervals * n * 8),
+        start: Vec::with_capacity(intervals + 1),
+    };
+    let mut points = Points { tau: Vec::new(), dq: Vec::new(), ddq: Vec::new() };
+    let zero = vec![0.0f64; n];
+    for i in 0..intervals {
+        let (s0, s1) = (grid[i], grid[i + 1]);
+        let span = s1 - s0;
+        // The pieces the interval crosses: from the one starting at or before s0 (right side) to the
+        // one ending at or after s1 (left side).
+        let first = path.piece_at(s0);
+        let mut last = path.piece_at(s1);
+        if last > first && breaks[last] >= s1 {
+            last -= 1;
+        }
+        points.clear();
+        let (mut vel, mut vcx, mut vcu, mut cx, mut cu) =
+            (zero.clone(), zero.clone(), zero.clone(), zero.clone(), zero.clone());
+        for piece in first..=last {
+            let (p0, p1) = (s0.max(breaks[piece]), s1.min(breaks[piece + 1]));
+            path.derivative_bounds(piece, p0, p1, &mut rows.d3, &mut rows.d4);
+            if !rows.d3.iter().chain(&rows.d4).all(|v| v.is_finite()) {
+                return Err(RetimeError::InvalidPath { reason: "a derivative bound is not finite" });
+            }
+            // PARTS equal stretches, each enforced at both ends with its own chord margin.
+            let d = (p1 - p0) / PARTS as f64;
+            let chord = d * d / 8.0;
+            for part in 0..=PARTS {
+                let p = if part == PARTS { p1 } else { p0 + part as f64 * d };
+                eval_point(path, piece, p, s0, &mut rows, &mut points)?;
+                if part == 0 {
+                    continue;
+                }
+                let at = points.tau.len() - 2;
+                for j in 0..n {
+                    let (d3, d4) = (rows.d3[j], rows.d4[j]);
+                    let end = |v: &[f64]| v[at * n + j].abs().max(v[(at + 1) * n + j].abs());
+                    // sup |q'| and sup |q''| over the stretch: the larger end plus the chord bound.
+                    let m1 = end(&points.dq) + d3 * chord;
+                    let m2 = end(&points.ddq) + d4 * chord;
+                    vel[j] = vel[j].max(m1);
+                    vcx[j] = vcx[j].max(chord * 2.0 * (m2 * m2 + m1 * d3));
+                    vcu[j] = vcu[j].max(chord * 8.0 * m1 * m2);
+                    cx[j] = cx[j].max(chord * d4);
+                    cu[j] = cu[j].max(chord * (5.0 * d3 + 2.0 * span * d4));
+                }
+            }
+        }
+        for (j, _) in vel.iter().enumerate().filter(|(_, m)| **m > 0.0) {
+            for (what, limit) in [("vmax", limits.vmax()[j]), ("amax", limits.amax()[j])] {
+                if limit == 0.0 {
+                    return Err(RetimeError::JointCannotMove { joint: j, what, s: s0 });
+                }
+            }
+        }
+        // The caps at the gridpoints themselves (exact there, implied by the half-planes): the LPs' box.
+        let cap_at = |k: usize| {
+            (0..n).fold(f64::INFINITY, |c, j| {
+                let d = points.dq[k * n + j].abs();
+                if d > 0.0 { c.min((limits.vmax()[j] / d).powi(2)) } else { c }
+            })
+        };
+        out.cap.push(cap_at(0));
+        if i + 1 == intervals {
+            out.cap.push(cap_at(points.tau.len() - 1));
+        }
+        out.start.push(out.planes.len());
+        for (k, &tau) in points.tau.iter().enumerate() {
+            for j in 0..n {
+                let (dq, ddq) = (points.dq[k * n + j], points.ddq[k * n + j]);
+                let (vmax, amax) = (limits.vmax()[j], limits.amax()[j]);
+                // Velocity: q'² (x + 2 tau u) + vcx (x + 2 D |u|) + vcu |u| <= vmax².
+                let (vx, vu, vm) = (dq * dq + vcx[j], 2.0 * tau * dq * dq, 2.0 * span * vcx[j] + vcu[j]);
+                // Acceleration: f = A x + B u at this point, margins cx x + cu |u|.
+                let (a, b) = (ddq, 2.0 * tau * ddq + dq);
+                let signs: &[f64] = if cu[j] > 0.0 || vm > 0.0 { &[1.0, -1.0] } else { &[1.0] };
+                for &sign in signs {
+                    out.planes.extend(HalfPlane::new(vx, vu + sign * vm, vmax * vmax));
+                    // A x + B u + cx x + cu |u| <= amax and -(A x + B u) + cx x + cu |u| <= amax.
+                    out.planes.extend(HalfPlane::new(a + cx[j], b + sign * cu[j], amax));
+                    out.planes.extend(HalfPlane::new(-a + cx[j], -b + sign * cu[j], amax));
+                }
+            }
+        }
+    }
+    out.start.push(out.planes.len());
+    Ok(out)
+}
+
+fn eval_point<P: JointPath + ?Sized>(
+    path: &P,
+    piece: usize,
+    s: f64,
+    s0: f64,
+    rows: &mut Rows,
+    points: &mut Points,
+) -> Result<(), RetimeError> {
+    path.eval_piece(piece, s, &mut rows.q, &mut rows.dq, &mut rows.ddq);
+    if !rows.q.iter().chain(&rows.dq).chain(&rows.ddq).all(|v| v.is_finite()) {
+        return Err(RetimeError::InvalidPath { reason: "the path evaluates to a non-finite value" });
+    }
+    points.tau.push(s - s0);
+    points.dq.extend_from_slice(&rows.dq);
+    points.ddq.extend_from_slice(&rows.ddq);
+    Ok(())
+}
+
+/// Checks the path's breakpoints and that `q'` is continuous across them.
+pub(crate) fn check_path<P: JointPath + ?Sized>(path: &P) -> Result<(), RetimeError> {
+    let b = path.breakpoints();
+    if b.len() < 2 || b.iter().any(|v| !v.is_finite()) || b.windows(2).any(|w| w[0] >= w[1]) {
+        return Err(RetimeError::InvalidPath { reason: "breakpoints must be finite, strictly increasing, at least 2" });
+    }
+    let n = path.dof();
+    if n == 0 {
+        return Err(RetimeError::InvalidPath { reason: "the path has no joints" });
+    }
+    let (mut q, mut left, mut right, mut ddq) = (vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+    for (k, &at) in b.iter().enumerate().take(b.len() - 1).skip(1) {
+        path.eval_piece(k - 1, at, &mut q, &mut left, &mut ddq);
+        path.eval_piece(k, at, &mut q, &mut right, &mut ddq);
+        let scale = left.iter().chain(&right).fold(1.0f64, |m, v| m.max(v.abs()));
+        // The joint with the largest jump (the first of equals).
+        let mut joint = 0;
+        for j in 1..n {
+            if (left[j] - right[j]).abs() > (left[joint] - right[joint]).abs() {
+                joint = j;
+            }
+        }
+        let jump = (left[joint] - right[joint]).abs();
+        if jump.is_nan() || jump > 1e-9 * scale {
+            return Err(RetimeError::DiscontinuousTangent { s: at, joint, left: left[joint], right: right[joint] });
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,156 @@
+//! An exact linear program in two variables: Seidel's incremental algorithm.
+//!
+//! R. Seidel, "Small-dimensional linear programming and convex hulls made easy", Discrete and
+//! Computational Geometry 6, 1991. Constraints are added one at a time; the optimum changes only when
+//! the new constraint cuts it off, and then the new optimum lies on the new constraint's line, where
+//! it is a one-variable problem over the constraints seen so far. With the variables boxed, every
+//! problem is bounded. Exact up to floating-point rounding: no iterations, no tolerances to tune
+//! beyond the rounding slack `SLACK`.
+
+/// The half-plane `a[0] x + a[1] u <= b`, with `|a| = 1` (see [`HalfPlane::new`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct HalfPlane {
+    pub a: [f64; 2],
+    pub b: f64,
+}
+
+/// Relative rounding slack: a point violating a normalised half-plane by less than
+/// `SLACK * (1 + |b|)` satisfies it.
+const SLACK: f64 = 1e-11;
+
+impl HalfPlane {
+    /// `a0 x + a1 u <= b`, normalised. `None` when `a` is zero: the constraint is then `0 <= b`, which
+    /// the caller decides.
+    pub fn new(a0: f64, a1: f64, b: f64) -> Option<Self> {
+        let n = a0.hypot(a1);
+        (n > 0.0).then(|| Self { a: [a0 / n, a1 / n], b: b / n })
+    }
+
+    fn slack(&self) -> f64 {
+        SLACK * (1.0 + self.b.abs())
+    }
+}
+
+/// Maximises `c . z` over `lo <= z <= hi` and the half-planes. `None` if they leave nothing (beyond
+/// rounding slack). Allocates nothing.
+pub(crate) fn maximize(c: [f64; 2], planes: &[HalfPlane], lo: [f64; 2], hi: [f64; 2]) -> Option<[f64; 2]> {
+    if lo[0] > hi[0] || lo[1] > hi[1] {
+        return None;
+    }
+    let mut z = [if c[0] > 0.0 { hi[0] } else { lo[0] }, if c[1] > 0.0 { hi[1] } else { lo[1] }];
+    for (k, h) in planes.iter().enumerate() {
+        if dot(h.a, z) <= h.b + h.slack() {
+            continue;
+        }
+        // The optimum moves onto h's line: z = p + t d.
+        let p = [h.a[0] * h.b, h.a[1] * h.b];
+        let d = [-h.a[1], h.a[0]];
+        let (mut tlo, mut thi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for i in 0..2 {
+            clip(&mut tlo, &mut thi, d[i], hi[i] - p[i]);
+            clip(&mut tlo, &mut thi, -d[i], p[i] - lo[i]);
+        }
+        for g in &planes[..k] {
+            let gd = dot(g.a, d);
+            let rhs = g.b - dot(g.a, p);
+            if gd.abs() <= 1e-14 {
+                // Parallel to h: either it holds all along h's line or nowhere on it.
+                if rhs < -g.slack() {
+                    return None;
+                }
+            } else {
+                clip(&mut tlo, &mut thi, gd, rhs);
+            }
+        }
+        if tlo > thi {
+            if tlo - thi > SLACK * (1.0 + tlo.abs().max(thi.abs())) {
+                return None;
+            }
+            let mid = 0.5 * (tlo + thi);
+            (tlo, thi) = (mid, mid);
+        }
+        let cd = dot(c, d);
+        let t = if cd > 0.0 { thi } else { tlo };
+        z = [p[0] + t * d[0], p[1] + t * d[1]];
+    }
+    Some(z)
+}
+
+/// Narrows `[tlo, thi]` by `g t <= r`.
+#[inline]
+fn clip(tlo: &mut f64, thi: &mut f64, g: f64, r: f64) {
+    if g > 0.0 {
+        *thi = thi.min(r / g);
+    } else if g < 0.0 {
+        *tlo = tlo.max(r / g);
+    }
+}
+
+#[inline]
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Brute force: the best vertex among all pairwise intersections (and box corners) that satisfy
+    /// every constraint.
+    fn brute(c: [f64; 2], planes: &[HalfPlane], lo: [f64; 2], hi: [f64; 2]) -> Option<f64> {
+        let mut all: Vec<HalfPlane> = planes.to_vec();
+        for i in 0..2 {
+            let mut a = [0.0; 2];
+            a[i] = 1.0;
+            all.push(HalfPlane { a, b: hi[i] });
+            a[i] = -1.0;
+            all.push(HalfPlane { a, b: -lo[i] });
+        }
+        let mut best: Option<f64> = None;
+        for i in 0..all.len() {
+            for j in i + 1..all.len() {
+                let (g, h) = (all[i], all[j]);
+                let det = g.a[0] * h.a[1] - g.a[1] * h.a[0];
+                if det.abs() < 1e-12 {
+                    continue;
+                }
+                let z = [(g.b * h.a[1] - h.b * g.a[1]) / det, (g.a[0] * h.b - h.a[0] * g.b) / det];
+                if all.iter().all(|p| dot(p.a, z) <= p.b + 1e-9) {
+                    let v = dot(c, z);
+                    best = Some(best.map_or(v, |b: f64| b.max(v)));
+                }
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn agrees_with_vertex_enumeration() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut rand = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut feasible, mut infeasible) = (0, 0);
+        for _ in 0..2000 {
+            let n = 1 + (rand().abs() * 12.0) as usize;
+            let planes: Vec<HalfPlane> =
+                (0..n).filter_map(|_| HalfPlane::new(rand(), rand(), rand() * 2.0 + 0.3)).collect();
+            let c = [rand(), rand()];
+            let (lo, hi) = ([-3.0, -2.0], [2.0, 3.0]);
+            let got = maximize(c, &planes, lo, hi);
+            match (got, brute(c, &planes, lo, hi)) {
+                (Some(z), Some(best)) => {
+                    feasible += 1;
+                    assert!((dot(c, z) - best).abs() < 1e-9, "{planes:?} {c:?}: {z:?} vs {best}");
+                    assert!(planes.iter().all(|p| dot(p.a, z) <= p.b + 1e-9));
+                }
+                (None, None) => infeasible += 1,
+                (got, want) => panic!("{planes:?} {c:?}: {got:?} vs {want:?}"),
+            }
+        }
+        assert!(feasible > 500 && infeasible > 50, "{feasible} {infeasible}");
+    }
+}

@@ -1,0 +1,319 @@
+//! Time-optimal path parameterisation by reachability analysis (TOPP-RA).
+//!
+//! H. Pham and Q.-C. Pham, "A New Approach to Time-Optimal Path Parameterization Based on
+//! Reachability Analysis", IEEE Transactions on Robotics 34(3), 2018. With `x = ṡ²` and a constant
+//! path acceleration `u` on each grid interval, `x_{i+1} = x_i + 2 (s_{i+1} - s_i) u_i` and the limits
+//! are linear in `(x_i, u_i)`. The backward pass computes the controllable sets `K_i = [lo_i, hi_i]`
+//! (the speeds at gridpoint `i` from which the end speed can still be reached within the limits) by
+//! two two-variable linear programs a gridpoint; the forward pass then takes, at each gridpoint, the
+//! largest `u_i` that keeps `x_{i+1}` in `K_{i+1}`. The constraints are those of
+//! `constraints.rs`, tightened so that the limits hold between gridpoints too.
+
+use crate::constraints::{self, IntervalConstraints};
+use crate::lp2::{self, HalfPlane};
+use crate::{JointLimits, JointPath, RetimeError};
+
+/// The largest `ṡ²` retiming uses: a stretch of path on which no joint moves is crossed at
+/// `ṡ = 10⁶` (a millionth of a second for the whole domain) rather than in no time.
+pub const MAX_PATH_SPEED_SQUARED: f64 = 1e12;
+
+/// The gridpoints retiming uses by default.
+pub const DEFAULT_GRIDPOINTS: usize = 100;
+
+/// The grid of path parameters on which the parameterisation is computed.
+#[derive(Debug, Clone, PartialEq)]
+enum Grid {
+    /// This many gridpoints, evenly spaced over the path's domain, ends included.
+    Uniform(usize),
+    /// These gridpoints (strictly increasing, from the path's start to its end).
+    Points(Vec<f64>),
+}
+
+/// How to retime: the grid and the path speeds at the ends.
+///
+/// The default: [`DEFAULT_GRIDPOINTS`] evenly spaced gridpoints, rest to rest (`ṡ = 0` at both
+/// ends).
+///
+/// ```
+/// use kin_motion::RetimeOptions;
+///
+/// let options = RetimeOptions::new().gridpoints(1000).start_speed(0.5);
+/// assert_eq!(options.start_path_speed(), 0.5);
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct RetimeOptions {
+    grid: Grid,
+    start_speed: f64,
+    end_speed: f64,
+}
+
+impl Default for RetimeOptions {
+    fn default() -> Self {
+        Self { grid: Grid::Uniform(DEFAULT_GRIDPOINTS), start_speed: 0.0, end_speed: 0.0 }
+    }
+}
+
+impl RetimeOptions {
+    /// The default options (see the type's documentation).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// `n` gridpoints, evenly spaced over the path's domain, both ends included (`n >= 2`, checked by
+    /// [`retime`]).
+    pub fn gridpoints(mut self, n: usize) -> Self {
+        self.grid = Grid::Uniform(n);
+        self
+    }
+
+    /// These gridpoints: strictly increasing, the first at the path's start and the last at its end
+    /// (checked by [`retime`]).
+    pub fn grid(mut self, gridpoints: Vec<f64>) -> Self {
+        self.grid = Grid::Points(gridpoints);
+        self
+    }
+
+    /// The path speed `ṡ` at the start (per second; 0, at rest, by default).
+    pub fn start_speed(mut self, speed: f64) -> Self {
+        self.start_speed = speed;
+        self
+    }
+
+    /// The path speed `ṡ` at the end (per second; 0, at rest, by default).
+    pub fn end_speed(mut self, speed: f64) -> Self {
+        self.end_speed = speed;
+        self
+    }
+
+    /// The start path speed set.
+    pub fn start_path_speed(&self) -> f64 {
+        self.start_speed
+    }
+
+    /// The end path speed set.
+    pub fn end_path_speed(&self) -> f64 {
+        self.end_speed
+    }
+}
+
+/// A time parameterisation of a path on a grid: `ṡ²` at each gridpoint and the constant path
+/// acceleration `s̈` on each interval between them.
+///
+/// Within interval `i`, `s(t) = s_i + ṡ_i τ + u_i τ² / 2` with `τ = t - t_i`. The joint limits hold
+/// at every instant of that motion, not only at the gridpoints (see the crate's documentation).
+/// Sample it with [`Parameterization::sample`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct Parameterization {
+    grid: Vec<f64>,
+    x: Vec<f64>,
+    u: Vec<f64>,
+    t: Vec<f64>,
+}
+
+impl Parameterization {
+    /// The gridpoints `s_i`.
+    pub fn gridpoints(&self) -> &[f64] {
+        &self.grid
+    }
+
+    /// `ṡ²` at each gridpoint.
+    pub fn path_speed_squared(&self) -> &[f64] {
+        &self.x
+    }
+
+    /// The path acceleration `s̈` on each interval (one fewer than gridpoints).
+    pub fn path_acceleration(&self) -> &[f64] {
+        &self.u
+    }
+
+    /// The time at each gridpoint, from 0.
+    pub fn times(&self) -> &[f64] {
+        &self.t
+    }
+
+    /// The duration of the motion, in seconds.
+    pub fn duration(&self) -> f64 {
+        self.t.last().copied().unwrap_or(0.0)
+    }
+}
+
+/// The time-optimal parameterisation of `path` under `limits`, on the grid of `options`.
+///
+/// Time-optimal among motions whose path acceleration is constant between gridpoints and whose
+/// constraints are checked as `constraints.rs` states (at the interval's ends and breakpoints, with a
+/// margin bounded from `q'''` and `q''''`); it converges to the continuous optimum as the grid is
+/// refined. Allocates a few vectors of the grid's length.
+///
+/// Errors: [`RetimeError::LimitsLength`] (limits for another number of joints),
+/// [`RetimeError::TooFewGridpoints`], [`RetimeError::GridNotIncreasing`],
+/// [`RetimeError::GridOutsidePath`], [`RetimeError::InvalidPathSpeed`], [`RetimeError::InvalidPath`],
+/// [`RetimeError::DiscontinuousTangent`], [`RetimeError::JointCannotMove`], and for a request with no
+/// solution [`RetimeError::Unreachable`] or [`RetimeError::Stalled`].
+///
+/// ```
+/// use kin_motion::{retime, CubicSpline, JointLimits, RetimeOptions};
+///
+/// // One joint from 0 to 1 rad along a line, 1 rad/s and 1 rad/s²: accelerate for 1 s to 1 rad/s
+/// // over 0.5 rad, brake over the other half: 2 s.
+/// let path = CubicSpline::from_waypoints(&[[0.0], [1.0]])?;
+/// let limits = JointLimits::new(&[1.0], &[1.0])?;
+/// let fast = retime(&path, &limits, &RetimeOptions::new().gridpoints(1001))?;
+/// assert!((fast.duration() - 2.0).abs() < 1e-3);
+/// # Ok::<(), kin_motion::RetimeError>(())
+/// ```
+pub fn retime<P: JointPath + ?Sized>(
+    path: &P,
+    limits: &JointLimits,
+    options: &RetimeOptions,
+) -> Result<Parameterization, RetimeError> {
+    let n = path.dof();
+    for (what, found) in [("vmax", limits.vmax().len()), ("amax", limits.amax().len())] {
+        if found != n {
+            return Err(RetimeError::LimitsLength { what, expected: n, found });
+        }
+    }
+    for (which, value) in [("start", options.start_speed), ("end", options.end_speed)] {
+        if !(value.is_finite() && value >= 0.0) {
+            return Err(RetimeError::InvalidPathSpeed { which, value });
+        }
+    }
+    constraints::check_path(path)?;
+    let grid = make_grid(path.breakpoints(), &options.grid)?;
+    let cons = constraints::build(path, limits, &grid)?;
+    let controllable = backward(&grid, &cons, options.end_speed.powi(2))?;
+    let (x, u) = forward(&grid, &cons, &controllable, options.start_speed.powi(2))?;
+    let mut t = Vec::with_capacity(grid.len());
+    t.push(0.0);
+    for i in 0..grid.len() - 1 {
+        let speeds = x[i].sqrt() + x[i + 1].sqrt();
+        if speeds.is_nan() || speeds <= 0.0 {
+            return Err(RetimeError::Stalled { s0: grid[i], s1: grid[i + 1] });
+        }
+        t.push(t[i] + 2.0 * (grid[i + 1] - grid[i]) / speeds);
+    }
+    if !t.last().is_some_and(|d| d.is_finite()) {
+        return Err(RetimeError::Stalled { s0: grid[0], s1: grid[grid.len() - 1] });
+    }
+    Ok(Parameterization { grid, x, u, t })
+}
+
+fn make_grid(breaks: &[f64], grid: &Grid) -> Result<Vec<f64>, RetimeError> {
+    let (start, end) = (breaks[0], breaks[breaks.len() - 1]);
+    let points = match grid {
+        Grid::Uniform(count) => {
+            if *count < 2 {
+                return Err(RetimeError::TooFewGridpoints { found: *count });
+            }
+            let step = (end - start) / (*count - 1) as f64;
+            (0..*count).map(|i| if i + 1 == *count { end } else { start + i as f64 * step }).collect()
+        }
+        Grid::Points(points) => {
+            if points.len() < 2 {
+                return Err(RetimeError::TooFewGridpoints { found: points.len() });
+            }
+            if let Some(index) =
+                (0..points.len()).find(|&i| !points[i].is_finite() || (i > 0 && points[i] <= points[i - 1]))
+            {
+                return Err(RetimeError::GridNotIncreasing { index, value: points[index] });
+            }
+            let (first, last) = (points[0], points[points.len() - 1]);
+            let near = |a: f64, b: f64| (a - b).abs() <= 1e-12 * (1.0 + b.abs());
+            if !near(first, start) || !near(last, end) {
+                return Err(RetimeError::GridOutsidePath { first, last, start, end });
+            }
+            let mut points = points.clone();
+            points[0] = start;
+            let len = points.len();
+            points[len - 1] = end;
+            if len > 2 && (points[1] <= start || points[len - 2] >= end) {
+                return Err(RetimeError::GridNotIncreasing { index: 1, value: points[1] });
+            }
+            points
+        }
+    };
+    Ok(points)
+}
+
+/// Gridpoint `i`'s velocity cap on `x_i`, at most [`MAX_PATH_SPEED_SQUARED`].
+fn gridpoint_cap(cons: &IntervalConstraints, i: usize) -> f64 {
+    cons.cap[i].min(MAX_PATH_SPEED_SQUARED)
+}
+
+/// The interval's half-planes plus `lo <= x + 2 D u <= hi`, into `buf`.
+fn with_reach(buf: &mut Vec<HalfPlane>, planes: &[HalfPlane], span: f64, lo: f64, hi: f64) {
+    buf.clear();
+    // The reach constraints first: they are the ones most often active.
+    buf.extend(HalfPlane::new(1.0, 2.0 * span, hi));
+    buf.extend(HalfPlane::new(-1.0, -2.0 * span, -lo));
+    buf.extend_from_slice(planes);
+}
+
+/// The controllable sets `[lo_i, hi_i]` of `x = ṡ²`, from the end (`x = end`) back to the start.
+fn backward(grid: &[f64], cons: &IntervalConstraints, end: f64) -> Result<Vec<[f64; 2]>, RetimeError> {
+    let last = grid.len() - 1;
+    if end > gridpoint_cap(cons, last) {
+        return Err(RetimeError::Unreachable { gridpoint: last, s: grid[last] });
+    }
+    let mut sets = vec![[0.0, 0.0]; grid.len()];
+    sets[last] = [end, end];
+    let mut buf = Vec::new();
+    for i in (0..last).rev() {
+        let span = grid[i + 1] - grid[i];
+        let [lo, hi] = sets[i + 1];
+        let xmax = gridpoint_cap(cons, i);
+        with_reach(&mut buf, cons.planes(i), span, lo, hi);
+        // u is boxed by the reach itself: 2 D u = x_{i+1} - x_i lies in [lo - xmax, hi].
+        let (zlo, zhi) = ([0.0, (lo - xmax) / (2.0 * span)], [xmax, hi / (2.0 * span)]);
+        let unreachable = RetimeError::Unreachable { gridpoint: i, s: grid[i] };
+        let top = lp2::maximize([1.0, 0.0], &buf, zlo, zhi).ok_or(unreachable.clone())?;
+        let bottom = lp2::maximize([-1.0, 0.0], &buf, zlo, zhi).ok_or(unreachable)?;
+        sets[i] = [bottom[0].max(0.0), top[0].max(bottom[0]).max(0.0)];
+    }
+    Ok(sets)
+}
+
+/// The greedy forward pass: from `x_0 = start`, the largest path acceleration that stays controllable.
+fn forward(
+    grid: &[f64],
+    cons: &IntervalConstraints,
+    sets: &[[f64; 2]],
+    start: f64,
+) -> Result<(Vec<f64>, Vec<f64>), RetimeError> {
+    let [lo0, hi0] = sets[0];
+    if start > hi0 * (1.0 + 1e-9) + 1e-12 || start < lo0 * (1.0 - 1e-9) - 1e-12 {
+        return Err(RetimeError::Unreachable { gridpoint: 0, s: grid[0] });
+    }
+    let last = grid.len() - 1;
+    let mut x = Vec::with_capacity(grid.len());
+    let mut u = Vec::with_capacity(last);
+    x.push(start);
+    for i in 0..last {
+        let span = grid[i + 1] - grid[i];
+        let xi = x[i];
+        let [lo, hi] = sets[i + 1];
+        // The limits' range for u at this x.
+        let (mut ulo, mut uhi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for h in cons.planes(i) {
+            let r = h.b - h.a[0] * xi;
+            if h.a[1] > 0.0 {
+                uhi = uhi.min(r / h.a[1]);
+            } else if h.a[1] < 0.0 {
+                ulo = ulo.max(r / h.a[1]);
+            }
+        }
+        let (reach_lo, reach_hi) = ((lo - xi) / (2.0 * span), (hi - xi) / (2.0 * span));
+        // The greedy choice; where x_i sits on the edge of K_i, rounding can leave the range empty by
+        // a hair, and the reach wins (checked below).
+        let ui = uhi.min(reach_hi).max(ulo.max(reach_lo));
+        let mut next = if i + 1 == last { lo } else { (xi + 2.0 * span * ui).clamp(lo, hi) };
+        next = next.min(gridpoint_cap(cons, i + 1)).max(0.0);
+        let ui = (next - xi) / (2.0 * span);
+        // Every limit holds at (x_i, u_i) to a millionth of its value, or the pass failed.
+        if cons.planes(i).iter().any(|h| h.a[0] * xi + h.a[1] * ui - h.b > 1e-6 * h.b) {
+            return Err(RetimeError::Unreachable { gridpoint: i, s: grid[i] });
+        }
+        x.push(next);
+        u.push(ui);
+    }
+    Ok((x, u))
+}
