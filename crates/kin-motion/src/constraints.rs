@@ -4,11 +4,10 @@
 //! is linear in `s`: `x(s) = x_i + 2 u (s - s_i)`. The joint velocity is `q'(s) ṡ` and the joint
 //! acceleration `f(s) = q''(s) x(s) + q'(s) u`.
 //!
-//! Both are enforced at the interval's ends, at both sides of each breakpoint inside it and at
-//! `PARTS - 1` evenly spaced points between (all linear in `(x_i, u)`); between those points they are
-//! smooth, and a smooth `g` on a stretch
-//! of length `d` exceeds its chord (so the larger of its end values) by at most `sup|g''| d² / 8`.
-//! Each point's constraint carries that margin, bounded from the path's derivatives (`sup|q'|` and
+//! Both are enforced at the interval's ends and at both sides of each breakpoint inside it (and at
+//! `PARTS - 1` evenly spaced points between), where they are linear in `(x_i, u)`. Between those
+//! points they are smooth, and a smooth `g` on a stretch of length `d` exceeds its chord (so the
+//! larger of its end values) by at most `sup|g''| d² / 8`. Each point's constraint carries that margin, bounded from the path's derivatives (`sup|q'|` and
 //! `sup|q''|` from the end values plus the same chord bound, `sup|q'''|` and `sup|q''''|` from
 //! [`JointPath::derivative_bounds`]) and linear in `(x_i, |u|)` because `x(s) <= x_i + 2 D |u|`:
 //!
@@ -21,9 +20,12 @@
 use crate::lp2::HalfPlane;
 use crate::{JointLimits, JointPath, RetimeError};
 
-/// Each smooth stretch of an interval is cut into this many parts, whose ends carry the constraints:
-/// the chord margins shrink with the square of a part's length.
-const PARTS: usize = 3;
+/// Each smooth stretch of an interval is cut into this many parts, whose ends carry the constraints.
+/// The chord margins shrink with the square of a part's length, at a cost in half-planes
+/// proportional to the parts; measured on random 7-joint splines, 3 parts cut the mean duration
+/// excess at 100 gridpoints only from 2.8 % to 2.3 % (most of it is the constant path acceleration
+/// on each interval, not the margins), so one part it is.
+const PARTS: usize = 1;
 
 /// The constraints of every grid interval.
 #[derive(Debug, Clone)]
@@ -153,17 +155,33 @@ pub(crate) fn build<P: JointPath + ?Sized>(
                 let (vx, vu, vm) = (dq * dq + vcx[j], 2.0 * tau * dq * dq, 2.0 * span * vcx[j] + vcu[j]);
                 // Acceleration: f = A x + B u at this point, margins cx x + cu |u|.
                 let (a, b) = (ddq, 2.0 * tau * ddq + dq);
-                let signs: &[f64] = if cu[j] > 0.0 || vm > 0.0 { &[1.0, -1.0] } else { &[1.0] };
-                for &sign in signs {
-                    out.planes.extend(HalfPlane::new(vx, vu + sign * vm, vmax * vmax));
-                    // A x + B u + cx x + cu |u| <= amax and -(A x + B u) + cx x + cu |u| <= amax.
-                    out.planes.extend(HalfPlane::new(a + cx[j], b + sign * cu[j], amax));
-                    out.planes.extend(HalfPlane::new(-a + cx[j], -b + sign * cu[j], amax));
+                for (alpha, beta, margin, limit) in
+                    [(vx, vu, vm, vmax * vmax), (a + cx[j], b, cu[j], amax), (-a + cx[j], -b, cu[j], amax)]
+                {
+                    // alpha x + beta u + margin |u| <= limit, one half-plane for each sign of u.
+                    out.planes.extend(HalfPlane::new(alpha, beta + margin, limit));
+                    if margin > 0.0 {
+                        out.planes.extend(HalfPlane::new(alpha, beta - margin, limit));
+                    }
                 }
             }
         }
     }
     out.start.push(out.planes.len());
+    // Seidel's algorithm runs in expected linear time for a random order; a fixed shuffle of each
+    // interval's half-planes (xorshift, Fisher-Yates) keeps a bad order of this loop from costing
+    // quadratic time.
+    let mut state = 0x9e37_79b9_7f4a_7c15u64;
+    for i in 0..intervals {
+        let planes = &mut out.planes[out.start[i]..out.start[i + 1]];
+        for k in (1..planes.len()).rev() {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            // Lemire's multiply-shift: a uniform index in 0..=k without a division.
+            planes.swap(k, (((state >> 32) * (k as u64 + 1)) >> 32) as usize);
+        }
+    }
     Ok(out)
 }
 

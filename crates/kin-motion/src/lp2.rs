@@ -22,8 +22,12 @@ impl HalfPlane {
     /// `a0 x + a1 u <= b`, normalised. `None` when `a` is zero: the constraint is then `0 <= b`, which
     /// the caller decides.
     pub fn new(a0: f64, a1: f64, b: f64) -> Option<Self> {
-        let n = a0.hypot(a1);
-        (n > 0.0).then(|| Self { a: [a0 / n, a1 / n], b: b / n })
+        // Not hypot: the coefficients are path derivatives, far from overflow, and sqrt is much faster.
+        let n = (a0 * a0 + a1 * a1).sqrt();
+        (n > 0.0).then(|| {
+            let r = 1.0 / n;
+            Self { a: [a0 * r, a1 * r], b: b * r }
+        })
     }
 
     fn slack(&self) -> f64 {
@@ -33,12 +37,28 @@ impl HalfPlane {
 
 /// Maximises `c . z` over `lo <= z <= hi` and the half-planes. `None` if they leave nothing (beyond
 /// rounding slack). Allocates nothing.
-pub(crate) fn maximize(c: [f64; 2], planes: &[HalfPlane], lo: [f64; 2], hi: [f64; 2]) -> Option<[f64; 2]> {
+///
+/// The half-planes at `hint` (indices into `planes`; out-of-range ones are ignored) are taken first,
+/// the others in order; on return `hint` holds the two that last moved the optimum. For a sequence of
+/// similar problems that is the next one's likely optimum, and with the optimum's own constraints
+/// first nothing after them moves it: one pass of dot products.
+pub(crate) fn maximize(
+    c: [f64; 2],
+    planes: &[HalfPlane],
+    lo: [f64; 2],
+    hi: [f64; 2],
+    hint: &mut [usize; 2],
+) -> Option<[f64; 2]> {
     if lo[0] > hi[0] || lo[1] > hi[1] {
         return None;
     }
+    let n = planes.len();
+    let h0 = if hint[0] < n { hint[0] } else { n };
+    let h1 = if hint[1] < n && hint[1] != h0 { hint[1] } else { n };
+    let order = || [h0, h1].into_iter().filter(move |&k| k < n).chain((0..n).filter(move |&k| k != h0 && k != h1));
     let mut z = [if c[0] > 0.0 { hi[0] } else { lo[0] }, if c[1] > 0.0 { hi[1] } else { lo[1] }];
-    for (k, h) in planes.iter().enumerate() {
+    for (position, k) in order().enumerate() {
+        let h = &planes[k];
         if dot(h.a, z) <= h.b + h.slack() {
             continue;
         }
@@ -50,7 +70,7 @@ pub(crate) fn maximize(c: [f64; 2], planes: &[HalfPlane], lo: [f64; 2], hi: [f64
             clip(&mut tlo, &mut thi, d[i], hi[i] - p[i]);
             clip(&mut tlo, &mut thi, -d[i], p[i] - lo[i]);
         }
-        for g in &planes[..k] {
+        for g in order().take(position).map(|j| &planes[j]) {
             let gd = dot(g.a, d);
             let rhs = g.b - dot(g.a, p);
             if gd.abs() <= 1e-14 {
@@ -72,6 +92,7 @@ pub(crate) fn maximize(c: [f64; 2], planes: &[HalfPlane], lo: [f64; 2], hi: [f64
         let cd = dot(c, d);
         let t = if cd > 0.0 { thi } else { tlo };
         z = [p[0] + t * d[0], p[1] + t * d[1]];
+        *hint = [k, hint[0]];
     }
     Some(z)
 }
@@ -140,7 +161,8 @@ mod tests {
                 (0..n).filter_map(|_| HalfPlane::new(rand(), rand(), rand() * 2.0 + 0.3)).collect();
             let c = [rand(), rand()];
             let (lo, hi) = ([-3.0, -2.0], [2.0, 3.0]);
-            let got = maximize(c, &planes, lo, hi);
+            let mut hint = [(rand().abs() * 14.0) as usize, (rand().abs() * 14.0) as usize];
+            let got = maximize(c, &planes, lo, hi, &mut hint);
             match (got, brute(c, &planes, lo, hi)) {
                 (Some(z), Some(best)) => {
                     feasible += 1;

@@ -257,6 +257,8 @@ fn backward(grid: &[f64], cons: &IntervalConstraints, end: f64) -> Result<Vec<[f
     let mut sets = vec![[0.0, 0.0]; grid.len()];
     sets[last] = [end, end];
     let mut buf = Vec::new();
+    // The constraints that defined the previous gridpoint's optimum, tried first (see lp2::maximize).
+    let (mut top_hint, mut bottom_hint) = ([0, 2], [1, 2]);
     for i in (0..last).rev() {
         let span = grid[i + 1] - grid[i];
         let [lo, hi] = sets[i + 1];
@@ -265,9 +267,15 @@ fn backward(grid: &[f64], cons: &IntervalConstraints, end: f64) -> Result<Vec<[f
         // u is boxed by the reach itself: 2 D u = x_{i+1} - x_i lies in [lo - xmax, hi].
         let (zlo, zhi) = ([0.0, (lo - xmax) / (2.0 * span)], [xmax, hi / (2.0 * span)]);
         let unreachable = RetimeError::Unreachable { gridpoint: i, s: grid[i] };
-        let top = lp2::maximize([1.0, 0.0], &buf, zlo, zhi).ok_or(unreachable.clone())?;
-        let bottom = lp2::maximize([-1.0, 0.0], &buf, zlo, zhi).ok_or(unreachable)?;
-        sets[i] = [bottom[0].max(0.0), top[0].max(bottom[0]).max(0.0)];
+        let top = lp2::maximize([1.0, 0.0], &buf, zlo, zhi, &mut top_hint).ok_or(unreachable.clone())?;
+        // Every half-plane has b > 0 (the limits are positive), so (x, u) = (0, 0) meets them all:
+        // once K_{i+1} reaches down to 0, so does K_i, without a second LP.
+        let bottom = if lo <= 0.0 {
+            0.0
+        } else {
+            lp2::maximize([-1.0, 0.0], &buf, zlo, zhi, &mut bottom_hint).ok_or(unreachable)?[0].max(0.0)
+        };
+        sets[i] = [bottom, top[0].max(bottom).max(0.0)];
     }
     Ok(sets)
 }

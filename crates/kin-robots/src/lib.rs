@@ -96,6 +96,30 @@ pub fn panda<T: RealField + Copy>() -> Chain<T, 7> {
     build(ROWS.each_ref().map(revolute), [0.0, 0.0, 0.107])
 }
 
+/// The Panda's published joint velocity limits, rad/s, joints 1 to 7: 2.175 for joints 1-4, 2.61 for
+/// joints 5-7.
+///
+/// Source: Franka Emika, "Robot and interface specifications", Limits for Panda (the Franka Control
+/// Interface documentation, frankaemika.github.io/docs/control_parameters.html), `q̇_max`.
+///
+/// ```
+/// assert_eq!(kin_robots::panda_velocity_limits()[4], 2.61);
+/// ```
+pub fn panda_velocity_limits() -> [f64; 7] {
+    [2.175, 2.175, 2.175, 2.175, 2.61, 2.61, 2.61]
+}
+
+/// The Panda's published joint acceleration limits, rad/s², joints 1 to 7.
+///
+/// Source: as [`panda_velocity_limits`], `q̈_max`.
+///
+/// ```
+/// assert_eq!(kin_robots::panda_acceleration_limits(), [15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0]);
+/// ```
+pub fn panda_acceleration_limits() -> [f64; 7] {
+    [15.0, 7.5, 10.0, 12.5, 15.0, 20.0, 20.0]
+}
+
 /// The Universal Robots UR5, 6 revolute joints, limits `[-2 pi, 2 pi]`, no tool.
 ///
 /// The manufacturer's standard DH table (d1 = 0.089159, a2 = -0.425, a3 = -0.39225, d4 = 0.10915,
