@@ -80,7 +80,8 @@ pub(crate) fn build<P: JointPath + ?Sized>(
     let intervals = grid.len() - 1;
     let mut out = IntervalConstraints {
         cap: Vec::with_capacity(intervals),
-        planes: Vec::with_capacity(intervals * n * 8),
+        // Six half-planes a joint at each end of an interval (more where a knot falls inside).
+        planes: Vec::with_capacity(intervals * n * 12 + 64),
         start: Vec::with_capacity(intervals + 1),
     };
     let mut points = Points { tau: Vec::new(), dq: Vec::new(), ddq: Vec::new() };

@@ -7,44 +7,44 @@
 //! problem is bounded. Exact up to floating-point rounding: no iterations, no tolerances to tune
 //! beyond the rounding slack `SLACK`.
 
-/// The half-plane `a[0] x + a[1] u <= b`, with `|a| = 1` (see [`HalfPlane::new`]).
+/// The half-plane `a[0] x + a[1] u <= b` (see [`HalfPlane::new`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct HalfPlane {
     pub a: [f64; 2],
     pub b: f64,
 }
 
-/// Relative rounding slack: a point violating a normalised half-plane by less than
-/// `SLACK * (1 + |b|)` satisfies it.
+/// Relative rounding slack: `z` meets a half-plane if `a . z - b` is at most `SLACK` times the size
+/// of the terms (`|b| + |a0 z0| + |a1 z1|`), whatever the half-plane's scale.
 const SLACK: f64 = 1e-11;
 
 impl HalfPlane {
-    /// `a0 x + a1 u <= b`, normalised. `None` when `a` is zero: the constraint is then `0 <= b`, which
-    /// the caller decides.
+    /// `a0 x + a1 u <= b`, as given (not normalised: the slack is relative). `None` when `a` is
+    /// zero: the constraint is then `0 <= b`, which the caller decides.
     pub fn new(a0: f64, a1: f64, b: f64) -> Option<Self> {
-        // Not hypot: the coefficients are path derivatives, far from overflow, and sqrt is much faster.
-        let n = (a0 * a0 + a1 * a1).sqrt();
-        (n > 0.0).then(|| {
-            let r = 1.0 / n;
-            Self { a: [a0 * r, a1 * r], b: b * r }
-        })
+        (a0 != 0.0 || a1 != 0.0).then_some(Self { a: [a0, a1], b })
     }
 
-    fn slack(&self) -> f64 {
-        SLACK * (1.0 + self.b.abs())
+    /// Whether `z` meets the half-plane, up to the rounding slack.
+    #[inline]
+    fn holds(&self, z: [f64; 2]) -> bool {
+        let (ax, au) = (self.a[0] * z[0], self.a[1] * z[1]);
+        ax + au - self.b <= SLACK * (self.b.abs() + ax.abs() + au.abs())
     }
 }
 
 /// Maximises `c . z` over `lo <= z <= hi` and the half-planes. `None` if they leave nothing (beyond
 /// rounding slack). Allocates nothing.
 ///
-/// The half-planes at `hint` (indices into `planes`; out-of-range ones are ignored) are taken first,
+/// The half-planes are `planes[0]` followed by `planes[1]` (two slices, so that a caller can add a few
+/// to a stored set without copying it). Those at `hint` (indices into that sequence; out-of-range ones
+/// are ignored) are taken first,
 /// the others in order; on return `hint` holds the two that last moved the optimum. For a sequence of
 /// similar problems that is the next one's likely optimum, and with the optimum's own constraints
 /// first nothing after them moves it: one pass of dot products.
 pub(crate) fn maximize(
     c: [f64; 2],
-    planes: &[HalfPlane],
+    planes: [&[HalfPlane]; 2],
     lo: [f64; 2],
     hi: [f64; 2],
     hint: &mut [usize; 2],
@@ -52,30 +52,34 @@ pub(crate) fn maximize(
     if lo[0] > hi[0] || lo[1] > hi[1] {
         return None;
     }
-    let n = planes.len();
+    let split = planes[0].len();
+    let n = split + planes[1].len();
+    let get = |k: usize| if k < split { &planes[0][k] } else { &planes[1][k - split] };
     let h0 = if hint[0] < n { hint[0] } else { n };
     let h1 = if hint[1] < n && hint[1] != h0 { hint[1] } else { n };
     let order = || [h0, h1].into_iter().filter(move |&k| k < n).chain((0..n).filter(move |&k| k != h0 && k != h1));
     let mut z = [if c[0] > 0.0 { hi[0] } else { lo[0] }, if c[1] > 0.0 { hi[1] } else { lo[1] }];
     for (position, k) in order().enumerate() {
-        let h = &planes[k];
-        if dot(h.a, z) <= h.b + h.slack() {
+        let h = get(k);
+        if h.holds(z) {
             continue;
         }
-        // The optimum moves onto h's line: z = p + t d.
-        let p = [h.a[0] * h.b, h.a[1] * h.b];
+        // The optimum moves onto h's line: z = p + t d, p its point nearest the origin.
+        let scale = h.b / dot(h.a, h.a);
+        let p = [h.a[0] * scale, h.a[1] * scale];
         let d = [-h.a[1], h.a[0]];
+        let d1 = d[0].abs() + d[1].abs();
         let (mut tlo, mut thi) = (f64::NEG_INFINITY, f64::INFINITY);
         for i in 0..2 {
             clip(&mut tlo, &mut thi, d[i], hi[i] - p[i]);
             clip(&mut tlo, &mut thi, -d[i], p[i] - lo[i]);
         }
-        for g in order().take(position).map(|j| &planes[j]) {
+        for g in order().take(position).map(get) {
             let gd = dot(g.a, d);
             let rhs = g.b - dot(g.a, p);
-            if gd.abs() <= 1e-14 {
+            if gd.abs() <= 1e-14 * d1 * (g.a[0].abs() + g.a[1].abs()) {
                 // Parallel to h: either it holds all along h's line or nowhere on it.
-                if rhs < -g.slack() {
+                if !g.holds(p) {
                     return None;
                 }
             } else {
@@ -83,7 +87,9 @@ pub(crate) fn maximize(
             }
         }
         if tlo > thi {
-            if tlo - thi > SLACK * (1.0 + tlo.abs().max(thi.abs())) {
+            // An empty range by a rounding hair (measured in z, against the size of the point) is a
+            // single point.
+            if (tlo - thi) * d1 > SLACK * (p[0].abs() + p[1].abs() + tlo.abs().max(thi.abs()) * d1) {
                 return None;
             }
             let mid = 0.5 * (tlo + thi);
@@ -162,7 +168,8 @@ mod tests {
             let c = [rand(), rand()];
             let (lo, hi) = ([-3.0, -2.0], [2.0, 3.0]);
             let mut hint = [(rand().abs() * 14.0) as usize, (rand().abs() * 14.0) as usize];
-            let got = maximize(c, &planes, lo, hi, &mut hint);
+            let half = planes.len() / 2;
+            let got = maximize(c, [&planes[..half], &planes[half..]], lo, hi, &mut hint);
             match (got, brute(c, &planes, lo, hi)) {
                 (Some(z), Some(best)) => {
                     feasible += 1;

@@ -239,13 +239,9 @@ fn gridpoint_cap(cons: &IntervalConstraints, i: usize) -> f64 {
     cons.cap[i].min(MAX_PATH_SPEED_SQUARED)
 }
 
-/// The interval's half-planes plus `lo <= x + 2 D u <= hi`, into `buf`.
-fn with_reach(buf: &mut Vec<HalfPlane>, planes: &[HalfPlane], span: f64, lo: f64, hi: f64) {
-    buf.clear();
-    // The reach constraints first: they are the ones most often active.
-    buf.extend(HalfPlane::new(1.0, 2.0 * span, hi));
-    buf.extend(HalfPlane::new(-1.0, -2.0 * span, -lo));
-    buf.extend_from_slice(planes);
+/// `lo <= x + 2 D u <= hi` as two half-planes.
+fn reach(span: f64, lo: f64, hi: f64) -> [HalfPlane; 2] {
+    [HalfPlane { a: [1.0, 2.0 * span], b: hi }, HalfPlane { a: [-1.0, -2.0 * span], b: -lo }]
 }
 
 /// The controllable sets `[lo_i, hi_i]` of `x = ṡ²`, from the end (`x = end`) back to the start.
@@ -256,24 +252,24 @@ fn backward(grid: &[f64], cons: &IntervalConstraints, end: f64) -> Result<Vec<[f
     }
     let mut sets = vec![[0.0, 0.0]; grid.len()];
     sets[last] = [end, end];
-    let mut buf = Vec::new();
     // The constraints that defined the previous gridpoint's optimum, tried first (see lp2::maximize).
     let (mut top_hint, mut bottom_hint) = ([0, 2], [1, 2]);
     for i in (0..last).rev() {
         let span = grid[i + 1] - grid[i];
         let [lo, hi] = sets[i + 1];
         let xmax = gridpoint_cap(cons, i);
-        with_reach(&mut buf, cons.planes(i), span, lo, hi);
+        let reach = reach(span, lo, hi);
+        let planes = [&reach[..], cons.planes(i)];
         // u is boxed by the reach itself: 2 D u = x_{i+1} - x_i lies in [lo - xmax, hi].
         let (zlo, zhi) = ([0.0, (lo - xmax) / (2.0 * span)], [xmax, hi / (2.0 * span)]);
         let unreachable = RetimeError::Unreachable { gridpoint: i, s: grid[i] };
-        let top = lp2::maximize([1.0, 0.0], &buf, zlo, zhi, &mut top_hint).ok_or(unreachable.clone())?;
+        let top = lp2::maximize([1.0, 0.0], planes, zlo, zhi, &mut top_hint).ok_or(unreachable.clone())?;
         // Every half-plane has b > 0 (the limits are positive), so (x, u) = (0, 0) meets them all:
         // once K_{i+1} reaches down to 0, so does K_i, without a second LP.
         let bottom = if lo <= 0.0 {
             0.0
         } else {
-            lp2::maximize([-1.0, 0.0], &buf, zlo, zhi, &mut bottom_hint).ok_or(unreachable)?[0].max(0.0)
+            lp2::maximize([-1.0, 0.0], planes, zlo, zhi, &mut bottom_hint).ok_or(unreachable)?[0].max(0.0)
         };
         sets[i] = [bottom, top[0].max(bottom).max(0.0)];
     }
