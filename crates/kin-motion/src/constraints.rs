@@ -85,7 +85,8 @@ pub(crate) fn build<P: JointPath + ?Sized>(
         start: Vec::with_capacity(intervals + 1),
     };
     let mut points = Points { tau: Vec::new(), dq: Vec::new(), ddq: Vec::new() };
-    let zero = vec![0.0f64; n];
+    let (mut vel, mut vcx, mut vcu, mut cx, mut cu) =
+        (vec![0.0f64; n], vec![0.0f64; n], vec![0.0f64; n], vec![0.0f64; n], vec![0.0f64; n]);
     for i in 0..intervals {
         let (s0, s1) = (grid[i], grid[i + 1]);
         let span = s1 - s0;
@@ -97,8 +98,9 @@ pub(crate) fn build<P: JointPath + ?Sized>(
             last -= 1;
         }
         points.clear();
-        let (mut vel, mut vcx, mut vcu, mut cx, mut cu) =
-            (zero.clone(), zero.clone(), zero.clone(), zero.clone(), zero.clone());
+        for v in [&mut vel, &mut vcx, &mut vcu, &mut cx, &mut cu] {
+            v.fill(0.0);
+        }
         for piece in first..=last {
             let (p0, p1) = (s0.max(breaks[piece]), s1.min(breaks[piece + 1]));
             path.derivative_bounds(piece, p0, p1, &mut rows.d3, &mut rows.d4);
