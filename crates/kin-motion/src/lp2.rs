@@ -1,0 +1,185 @@
+//! An exact linear program in two variables: Seidel's incremental algorithm.
+//!
+//! R. Seidel, "Small-dimensional linear programming and convex hulls made easy", Discrete and
+//! Computational Geometry 6, 1991. Constraints are added one at a time; the optimum changes only when
+//! the new constraint cuts it off, and then the new optimum lies on the new constraint's line, where
+//! it is a one-variable problem over the constraints seen so far. With the variables boxed, every
+//! problem is bounded. Exact up to floating-point rounding: no iterations, no tolerances to tune
+//! beyond the rounding slack `SLACK`.
+
+/// The half-plane `a[0] x + a[1] u <= b` (see [`HalfPlane::new`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct HalfPlane {
+    pub a: [f64; 2],
+    pub b: f64,
+}
+
+/// Relative rounding slack: `z` meets a half-plane if `a . z - b` is at most `SLACK` times the size
+/// of the terms (`|b| + |a0 z0| + |a1 z1|`), whatever the half-plane's scale.
+const SLACK: f64 = 1e-11;
+
+impl HalfPlane {
+    /// `a0 x + a1 u <= b`, as given (not normalised: the slack is relative). `None` when `a` is
+    /// zero: the constraint is then `0 <= b`, which the caller decides.
+    pub fn new(a0: f64, a1: f64, b: f64) -> Option<Self> {
+        (a0 != 0.0 || a1 != 0.0).then_some(Self { a: [a0, a1], b })
+    }
+
+    /// Whether `z` meets the half-plane, up to the rounding slack.
+    #[inline]
+    fn holds(&self, z: [f64; 2]) -> bool {
+        let (ax, au) = (self.a[0] * z[0], self.a[1] * z[1]);
+        ax + au - self.b <= SLACK * (self.b.abs() + ax.abs() + au.abs())
+    }
+}
+
+/// Maximises `c . z` over `lo <= z <= hi` and the half-planes. `None` if they leave nothing (beyond
+/// rounding slack). Allocates nothing.
+///
+/// The half-planes are `planes[0]` followed by `planes[1]` (two slices, so that a caller can add a few
+/// to a stored set without copying it). Those at `hint` (indices into that sequence; out-of-range ones
+/// are ignored) are taken first,
+/// the others in order; on return `hint` holds the two that last moved the optimum. For a sequence of
+/// similar problems that is the next one's likely optimum, and with the optimum's own constraints
+/// first nothing after them moves it: one pass of dot products.
+pub(crate) fn maximize(
+    c: [f64; 2],
+    planes: [&[HalfPlane]; 2],
+    lo: [f64; 2],
+    hi: [f64; 2],
+    hint: &mut [usize; 2],
+) -> Option<[f64; 2]> {
+    if lo[0] > hi[0] || lo[1] > hi[1] {
+        return None;
+    }
+    let split = planes[0].len();
+    let n = split + planes[1].len();
+    let get = |k: usize| if k < split { &planes[0][k] } else { &planes[1][k - split] };
+    let h0 = if hint[0] < n { hint[0] } else { n };
+    let h1 = if hint[1] < n && hint[1] != h0 { hint[1] } else { n };
+    let order = || [h0, h1].into_iter().filter(move |&k| k < n).chain((0..n).filter(move |&k| k != h0 && k != h1));
+    let mut z = [if c[0] > 0.0 { hi[0] } else { lo[0] }, if c[1] > 0.0 { hi[1] } else { lo[1] }];
+    for (position, k) in order().enumerate() {
+        let h = get(k);
+        if h.holds(z) {
+            continue;
+        }
+        // The optimum moves onto h's line: z = p + t d, p its point nearest the origin.
+        let scale = h.b / dot(h.a, h.a);
+        let p = [h.a[0] * scale, h.a[1] * scale];
+        let d = [-h.a[1], h.a[0]];
+        let d1 = d[0].abs() + d[1].abs();
+        let (mut tlo, mut thi) = (f64::NEG_INFINITY, f64::INFINITY);
+        for i in 0..2 {
+            clip(&mut tlo, &mut thi, d[i], hi[i] - p[i]);
+            clip(&mut tlo, &mut thi, -d[i], p[i] - lo[i]);
+        }
+        for g in order().take(position).map(get) {
+            let gd = dot(g.a, d);
+            let rhs = g.b - dot(g.a, p);
+            if gd.abs() <= 1e-14 * d1 * (g.a[0].abs() + g.a[1].abs()) {
+                // Parallel to h: either it holds all along h's line or nowhere on it.
+                if !g.holds(p) {
+                    return None;
+                }
+            } else {
+                clip(&mut tlo, &mut thi, gd, rhs);
+            }
+        }
+        if tlo > thi {
+            // An empty range by a rounding hair (measured in z, against the size of the point) is a
+            // single point.
+            if (tlo - thi) * d1 > SLACK * (p[0].abs() + p[1].abs() + tlo.abs().max(thi.abs()) * d1) {
+                return None;
+            }
+            let mid = 0.5 * (tlo + thi);
+            (tlo, thi) = (mid, mid);
+        }
+        let cd = dot(c, d);
+        let t = if cd > 0.0 { thi } else { tlo };
+        z = [p[0] + t * d[0], p[1] + t * d[1]];
+        *hint = [k, hint[0]];
+    }
+    Some(z)
+}
+
+/// Narrows `[tlo, thi]` by `g t <= r`.
+#[inline]
+fn clip(tlo: &mut f64, thi: &mut f64, g: f64, r: f64) {
+    if g > 0.0 {
+        *thi = thi.min(r / g);
+    } else if g < 0.0 {
+        *tlo = tlo.max(r / g);
+    }
+}
+
+#[inline]
+fn dot(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[0] + a[1] * b[1]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Brute force: the best vertex among all pairwise intersections (and box corners) that satisfy
+    /// every constraint.
+    fn brute(c: [f64; 2], planes: &[HalfPlane], lo: [f64; 2], hi: [f64; 2]) -> Option<f64> {
+        let mut all: Vec<HalfPlane> = planes.to_vec();
+        for i in 0..2 {
+            let mut a = [0.0; 2];
+            a[i] = 1.0;
+            all.push(HalfPlane { a, b: hi[i] });
+            a[i] = -1.0;
+            all.push(HalfPlane { a, b: -lo[i] });
+        }
+        let mut best: Option<f64> = None;
+        for i in 0..all.len() {
+            for j in i + 1..all.len() {
+                let (g, h) = (all[i], all[j]);
+                let det = g.a[0] * h.a[1] - g.a[1] * h.a[0];
+                if det.abs() < 1e-12 {
+                    continue;
+                }
+                let z = [(g.b * h.a[1] - h.b * g.a[1]) / det, (g.a[0] * h.b - h.a[0] * g.b) / det];
+                if all.iter().all(|p| dot(p.a, z) <= p.b + 1e-9) {
+                    let v = dot(c, z);
+                    best = Some(best.map_or(v, |b: f64| b.max(v)));
+                }
+            }
+        }
+        best
+    }
+
+    #[test]
+    fn agrees_with_vertex_enumeration() {
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut rand = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let (mut feasible, mut infeasible) = (0, 0);
+        for _ in 0..2000 {
+            let n = 1 + (rand().abs() * 12.0) as usize;
+            let planes: Vec<HalfPlane> =
+                (0..n).filter_map(|_| HalfPlane::new(rand(), rand(), rand() * 2.0 + 0.3)).collect();
+            let c = [rand(), rand()];
+            let (lo, hi) = ([-3.0, -2.0], [2.0, 3.0]);
+            let mut hint = [(rand().abs() * 14.0) as usize, (rand().abs() * 14.0) as usize];
+            let half = planes.len() / 2;
+            let got = maximize(c, [&planes[..half], &planes[half..]], lo, hi, &mut hint);
+            match (got, brute(c, &planes, lo, hi)) {
+                (Some(z), Some(best)) => {
+                    feasible += 1;
+                    assert!((dot(c, z) - best).abs() < 1e-9, "{planes:?} {c:?}: {z:?} vs {best}");
+                    assert!(planes.iter().all(|p| dot(p.a, z) <= p.b + 1e-9));
+                }
+                (None, None) => infeasible += 1,
+                (got, want) => panic!("{planes:?} {c:?}: {got:?} vs {want:?}"),
+            }
+        }
+        assert!(feasible > 500 && infeasible > 50, "{feasible} {infeasible}");
+    }
+}
