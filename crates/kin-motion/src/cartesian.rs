@@ -284,24 +284,29 @@ impl<'a, T: RealField + Copy, const N: usize> Follower<'a, T, N> {
 
     /// Why the path cannot go on from `qa` toward `sb` however finely it is sampled.
     fn classify(&self, qa: &SVector<T, N>, sa: T, sb: T, ds_min: T) -> Refusal<T> {
-        let Some(qb) = self.solve_unlimited(qa, &self.path.pose(sb)) else { return Refusal::Unreachable };
-        let d = qb - qa;
-        if let Some(joint) = (0..N).find(|&i| !self.chain.joints()[i].limits().contains(qb[i]))
-            && d.amax() <= self.max_step
+        let free = self.solve_unlimited(qa, &self.path.pose(sb));
+        if let Some(qb) = free
+            && let Some(joint) = (0..N).find(|&i| !self.chain.joints()[i].limits().contains(qb[i]))
+            && (qb - qa).amax() <= self.max_step
         {
             return Refusal::JointLimit { joint };
         }
         let sigma = self.conditioning(qa);
         if sigma < c(SINGULAR) {
             // A fold of the workspace's boundary is singular too: it is the reach that ends if the
-            // poses a little further on have no solution at all.
-            let beyond = PROBES.iter().any(|&k| {
-                let s = (sa + ds_min * c(k)).min(T::one());
-                self.solve_unlimited(qa, &self.path.pose(s)).is_none()
-            });
+            // poses a little further on have no solution at all. Only the closed form can tell (a
+            // numeric solve that fails proves nothing).
+            let beyond = matches!(self.solver, Solver::Closed(_))
+                && PROBES.iter().any(|&k| {
+                    let s = (sa + ds_min * c(k)).min(T::one());
+                    self.solve_unlimited(qa, &self.path.pose(s)).is_none()
+                });
             return if beyond { Refusal::Unreachable } else { Refusal::Singularity { sigma } };
         }
-        Refusal::BranchSwitch { joint: d.iamax(), step: d.amax() }
+        match free {
+            None => Refusal::Unreachable,
+            Some(qb) => Refusal::BranchSwitch { joint: (qb - qa).iamax(), step: (qb - qa).amax() },
+        }
     }
 }
 
@@ -323,7 +328,8 @@ const PROBES: [f64; 3] = [10.0, 100.0, 1000.0];
 ///    `computeCartesianPath`);
 /// 2. **no joint jumps**: no joint moves by more than [`Tolerances::max_joint_step`] between
 ///    consecutive samples (continuous joints are unwrapped, so that is the real motion);
-/// 3. every sample is within the joint limits and meets its path pose to the solver's accuracy.
+/// 3. every sample is within the joint limits and meets its path pose to the solver's accuracy; the
+///    corners of a path through waypoints are samples.
 ///
 /// Steps adapt: after each accepted step the next is scaled by the margin left to the bounds (the
 /// deviation grows with the square of the step), at most doubled; a rejected step is cut likewise,
@@ -331,8 +337,9 @@ const PROBES: [f64; 3] = [10.0, 100.0, 1000.0];
 /// the path is refused with the reason classified from a solve without limits at the next pose:
 /// no solution at all ([`Refusal::Unreachable`]); a nearby solution outside the limits
 /// ([`Refusal::JointLimit`]); otherwise, a singular configuration at the last sample
-/// ([`Refusal::Singularity`]; but [`Refusal::Unreachable`] when poses up to ten tolerances further on
-/// have no solution: the fold where the reach ends is singular too) or else another branch
+/// ([`Refusal::Singularity`]; for the closed form, [`Refusal::Unreachable`] when poses up to ten
+/// tolerances further on have no solution: the fold where the reach ends is singular too; the numeric
+/// method cannot tell the two apart and reports a singularity) or else another branch
 /// ([`Refusal::BranchSwitch`]).
 ///
 /// `q0` must be within the limits and its tool at the path's start within the tolerances. The
@@ -467,7 +474,7 @@ pub fn follow_checked<T: RealField + Copy, const N: usize>(
     let (mut q, mut s) = (*q0, T::zero());
     let (half, most, margin): (T, T, T) = (c(0.5), c(2.0), c(0.8));
     for _ in 0..MAX_TRIALS {
-        let sb = (s + ds).min(T::one());
+        let sb = (s + ds).min(path.knot_after(s));
         // The factor by which the margin left (or the excess) allows the step to change.
         let factor = |step: T, off: T| {
             let by_step = if step > T::zero() { margin / step } else { most };

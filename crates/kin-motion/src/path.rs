@@ -98,7 +98,8 @@ pub enum InvalidPath {
 /// let mid = line.pose(0.5);
 /// assert!((mid.translation.vector - Vector3::new(0.4, 0.15, 0.5)).norm() < 1e-12);
 /// assert!((mid.rotation.angle() - 0.1).abs() < 1e-12);
-/// assert_eq!(line.lengths(), (0.3, 0.2));
+/// let (travel, turn) = line.lengths();
+/// assert!((travel - 0.3).abs() < 1e-12 && (turn - 0.2).abs() < 1e-12);
 /// # Ok::<(), kin_motion::InvalidPath>(())
 /// ```
 #[derive(Debug, Clone)]
@@ -259,6 +260,13 @@ impl<T: RealField + Copy> CartesianPath<T> {
         let whole: f64 = x.to_subset().unwrap_or(0.0);
         let i = (whole.floor().max(0.0) as usize).min(k - 1);
         self.pieces[i].pose(x - nalgebra::convert::<f64, T>(i as f64))
+    }
+
+    /// The first joint between pieces after `s` (a parameter `i / k`), or 1: where a follower puts a
+    /// sample, so that corners are samples.
+    pub(crate) fn knot_after(&self, s: T) -> T {
+        let k = self.pieces.len();
+        (1..k).map(|i| nalgebra::convert::<f64, T>(i as f64 / k as f64)).find(|&x| x > s).unwrap_or_else(T::one)
     }
 
     /// The pose at `s = 0`.

@@ -47,7 +47,7 @@ pub enum Refusal<T: Debug + Display> {
     #[error("invalid method: {0}")]
     InvalidMethod(&'static str),
     /// The next pose has no inverse-kinematics solution even without joint limits: it is beyond the
-    /// reach (or, for the numeric method, none was found from the last sample).
+    /// reach (for the numeric method: none was found from a well-conditioned last sample).
     #[error("the path leaves the reach")]
     Unreachable,
     /// Going on along the path, on this branch, would take joint `joint` outside its limits.
@@ -93,17 +93,18 @@ pub enum Refusal<T: Debug + Display> {
 ///
 /// ```
 /// use kin_motion::{CartesianPath, Method, Refusal, Tolerances, follow};
-/// use nalgebra::{Translation3, Vector6};
+/// use nalgebra::{Translation3, Vector3, Vector6};
 ///
 /// let ur5 = kin_robots::ur5::<f64>();
 /// let q0 = Vector6::new(0.0, -1.2, 1.4, -1.5, -1.5, 0.0);
 /// let start = ur5.fk(&q0);
-/// // Two metres out: the UR5 reaches about 0.95 m.
-/// let goal = Translation3::new(2.0, 0.0, 0.0) * start;
+/// // Two metres straight out from the base's axis: the UR5 reaches about 0.95 m.
+/// let p = start.translation.vector;
+/// let goal = Translation3::from(Vector3::new(p.x, p.y, 0.0).normalize() * 2.0) * start;
 /// let path = CartesianPath::line(&start, &goal)?;
 /// let err = follow(&ur5, &Method::auto(&ur5), &q0, &path, &Tolerances::default()).unwrap_err();
 /// assert_eq!(err.reason, Refusal::Unreachable);
-/// assert!(err.fraction > 0.1 && err.fraction < 0.6);
+/// assert!(err.fraction > 0.1 && err.fraction < 0.11);
 /// assert_eq!(err.valid.q[0], q0);
 /// assert_eq!(*err.valid.s.last().unwrap(), err.fraction);
 /// # Ok::<(), kin_motion::InvalidPath>(())
