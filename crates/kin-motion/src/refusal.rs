@@ -8,7 +8,7 @@ use crate::PathSamples;
 ///
 /// # When this occurs / how to handle it
 /// - Bad input, refused before anything is solved (`fraction` 0, no valid samples):
-///   [`Refusal::NonFiniteStart`], [`Refusal::StartOutsideLimits`], [`Refusal::StartOffPath`],
+///   [`Refusal::NonFiniteStart`], [`Refusal::StartLength`], [`Refusal::StartOutsideLimits`], [`Refusal::StartOffPath`],
 ///   [`Refusal::InvalidTolerances`], [`Refusal::InvalidMethod`]. Fix the call.
 /// - The path itself cannot be followed from this start on one branch: [`Refusal::Unreachable`],
 ///   [`Refusal::JointLimit`], [`Refusal::Singularity`], [`Refusal::BranchSwitch`],
@@ -23,6 +23,14 @@ pub enum Refusal<T: Debug + Display> {
     NonFiniteStart {
         /// Zero-based joint index.
         joint: usize,
+    },
+    /// The start configuration has the wrong number of joints (run-time sized chains only).
+    #[error("the start configuration has {found} joint values, the chain {expected}")]
+    StartLength {
+        /// The chain's number of joints.
+        expected: usize,
+        /// The start's length.
+        found: usize,
     },
     /// The start configuration is outside the joint limits.
     #[error("start joint {joint} is outside its limits")]
