@@ -3,9 +3,10 @@
 //! kin-analytic solves the Panda) and by warm-started damped least squares:
 //! `cargo bench -p kin-bench --bench cartesian`.
 //!
-//! The line runs 1 m along y at x = 0.45 m, z = 0.35 m, the flange pointing down, from a start
-//! configuration that both methods follow to the end (the setup checks it, and prints the number of
-//! samples each method takes). Each iteration is one whole `follow`, allocations of the samples
+//! The line runs 1 m straight up at x = 0.4 m, y = 0, from z = -0.2 m to 0.8 m, the flange pointing
+//! down, from a start configuration that both methods follow to the end (the setup checks it, and
+//! prints the number of samples each method takes). (A 1 m horizontal line with a fixed orientation
+//! is refused by the closed form: with joint 7 locked the other six reach a joint limit.) Each iteration is one whole `follow`, allocations of the samples
 //! included.
 
 use std::hint::black_box;
@@ -19,13 +20,13 @@ use nalgebra::{Isometry3, SVector, Translation3, UnitQuaternion, Vector3};
 fn bench(c: &mut Criterion) {
     let panda = kin_robots::panda::<f64>();
     let down = UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::PI);
-    let start = Isometry3::from_parts(Translation3::new(0.45, -0.5, 0.35), down);
-    let end = Isometry3::from_parts(Translation3::new(0.45, 0.5, 0.35), down);
+    let start = Isometry3::from_parts(Translation3::new(0.4, 0.0, -0.2), down);
+    let end = Isometry3::from_parts(Translation3::new(0.4, 0.0, 0.8), down);
     let path = CartesianPath::line(&start, &end).expect("finite poses");
     let tol = Tolerances::default();
     let closed = Method::auto(&panda);
     let numeric = Method::Numeric(DampedLeastSquares::default());
-    let seed = SVector::<f64, 7>::from_column_slice(&[-0.8, 0.3, 0.0, -1.8, 0.0, 2.1, 0.785]);
+    let seed = SVector::<f64, 7>::from_column_slice(&[0.0, 0.3, 0.0, -1.8, 0.0, 2.1, 0.785]);
     let analytic = Analytic::new(&panda).expect("the Panda has a closed form");
     let q0 = *analytic
         .solve_all(&start, &seed)
