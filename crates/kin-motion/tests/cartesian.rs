@@ -413,3 +413,45 @@ fn invalid_paths_are_typed_errors() {
         InvalidPath::NonFinite { what: "angle" }
     );
 }
+
+#[test]
+fn waypoints_on_the_line_are_not_enough_the_chords_between_them_are_checked() {
+    // MoveIt's hole, on the lab report's line: kin-ik's straight line in 9 segments puts every
+    // waypoint on the line (to 1e-6 m), yet the joint-space chords between them stray by centimetres.
+    // The follower's samples keep every chord within 1 mm (dense checks in follow_and_check).
+    use kin_ik::{Segments, Target, straight_line};
+    let arm = robots::excavator::<f64>();
+    let q0 = SVector::<f64, 4>::new(0.0, -std::f64::consts::FRAC_PI_4, std::f64::consts::FRAC_PI_4, 0.0);
+    let a = arm.fk(&q0).translation.vector;
+    let b = Vector3::new(-0.5, 0.0, 5.0);
+    let goal = Target::Position(b.into());
+    let coarse = straight_line(&DampedLeastSquares::default(), &arm, &q0, &goal, Segments::Count(9)).unwrap();
+    let mut qs = vec![q0];
+    qs.extend(coarse.joint_path().copied());
+    let off_line = |q: &SVector<f64, 4>| {
+        let p = arm.fk(q).translation.vector;
+        let t = ((p - a).dot(&(b - a)) / (b - a).norm_squared()).clamp(0.0, 1.0);
+        (p - (a + (b - a) * t)).norm()
+    };
+    assert!(qs.iter().all(|q| off_line(q) < 1e-5));
+    let worst = qs.windows(2).map(|w| off_line(&((w[0] + w[1]) * 0.5))).fold(0.0, f64::max);
+    assert!(worst > 0.01, "the coarse chords stray by {worst} m");
+    let path = CartesianPath::position_line(&a.into(), &b.into()).unwrap();
+    let fine = follow_and_check(&arm, &Method::auto(&arm), &q0, &path).unwrap();
+    let worst_fine = fine.q.windows(2).map(|w| off_line(&((w[0] + w[1]) * 0.5))).fold(0.0, f64::max);
+    assert!(worst_fine <= 1e-3, "{worst_fine}");
+}
+
+#[test]
+fn an_f32_chain_follows_a_line_too() {
+    let ur5 = robots::ur5::<f32>();
+    let q0 = SVector::<f32, 6>::new(0.0, -1.2, 1.4, -1.5, -1.5, 0.0);
+    let start = ur5.fk(&q0);
+    let path = CartesianPath::line(&start, &(Translation3::new(0.1, 0.1, 0.0) * start)).unwrap();
+    for method in [Method::auto(&ur5), Method::Numeric(DampedLeastSquares::default())] {
+        let samples = follow(&ur5, &method, &q0, &path, &Tolerances::default()).unwrap();
+        let end = ur5.fk(samples.q.last().unwrap()).translation.vector;
+        assert!((end - path.end().translation.vector).norm() < 1e-4, "{end}");
+        assert!(samples.q.windows(2).all(|w| (w[1] - w[0]).amax() <= 0.05));
+    }
+}
