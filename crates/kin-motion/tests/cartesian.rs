@@ -71,7 +71,17 @@ fn follow_and_check<const N: usize>(
     q0: &SVector<f64, N>,
     path: &CartesianPath<f64>,
 ) -> Result<PathSamples<f64, N>, PathError<f64, N>> {
-    let tol = Tolerances::default();
+    follow_and_check_with(chain, method, q0, path, Tolerances::default())
+}
+
+/// [`follow_and_check`] at other tolerances.
+fn follow_and_check_with<const N: usize>(
+    chain: &Chain<f64, N>,
+    method: &Method<f64, N>,
+    q0: &SVector<f64, N>,
+    path: &CartesianPath<f64>,
+    tol: Tolerances,
+) -> Result<PathSamples<f64, N>, PathError<f64, N>> {
     let accuracy = match method {
         Method::ClosedForm(_) => 1e-8,
         _ => 1.01e-6,
@@ -133,11 +143,15 @@ macro_rules! laws {
                 d in proptest::array::uniform3(-$reach..$reach),
                 w in proptest::array::uniform3(-$turn..=$turn),
                 numeric in any::<bool>(),
+                coarse in any::<bool>(),
             ) {
                 let chain = robots::$robot::<f64>();
                 let method = if numeric { Method::Numeric(DampedLeastSquares::default()) } else { Method::auto(&chain) };
                 let path = if $turn > 0.0 { line_from(&chain, &q0, d, w) } else { position_line_from(&chain, &q0, d) };
-                let _ = follow_and_check(&chain, &method, &q0, &path);
+                // Coarse joint steps (0.5 rad) leave the chord checks to keep the tool on the
+                // path: at 0.05 rad the step bound alone keeps the smaller arms' chords within 1 mm.
+                let tol = Tolerances { max_joint_step: if coarse { 0.5 } else { 0.05 }, ..Tolerances::default() };
+                let _ = follow_and_check_with(&chain, &method, &q0, &path, tol);
             }
         }
     };
