@@ -2,18 +2,26 @@
 #![forbid(unsafe_code)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
+mod cartesian;
 mod constraints;
+mod dyn_cartesian;
 mod error;
 mod joint_path;
 mod limits;
 mod lp2;
+mod path;
+mod refusal;
 mod retime;
 mod spline;
 mod trajectory;
 
+pub use cartesian::{MAX_TRIALS, Method, PathSamples, Tolerances, follow, follow_checked};
+pub use dyn_cartesian::{DynPathError, DynPathSamples, MethodChoice, follow_dyn};
 pub use error::RetimeError;
 pub use joint_path::JointPath;
 pub use limits::JointLimits;
+pub use path::{CartesianPath, InvalidPath};
+pub use refusal::{PathError, Refusal};
 pub use retime::{DEFAULT_GRIDPOINTS, MAX_PATH_SPEED_SQUARED, Parameterization, RetimeOptions, retime};
 pub use spline::CubicSpline;
 pub use trajectory::{MAX_SAMPLES, Trajectory};
