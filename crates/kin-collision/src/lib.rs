@@ -2,6 +2,16 @@
 #![forbid(unsafe_code)]
 #![cfg_attr(not(test), deny(clippy::unwrap_used, clippy::expect_used))]
 
+mod checker;
+pub mod distance;
+mod error;
 mod model;
+mod points;
+pub mod scene;
+pub mod segment;
 
+pub use checker::{Clearance, Collision, CollisionChecker};
+pub use error::{CollisionError, SceneError};
 pub use model::{Body, BodyFrame, Exclusion, ExclusionReason, Sphere, SphereModel};
+pub use points::PointCloud;
+pub use scene::{Capsule, Cuboid, Cylinder, HalfSpace, Obstacle, Scene};

@@ -137,12 +137,12 @@ impl<V: Copy> Frame<V> {
 
 /// Where the walk puts each frame's axis and origin: nowhere (FK), or the arrays of a Jacobian.
 trait Record<V> {
-    fn record(&mut self, i: usize, z: V3<V>, o: V3<V>);
+    fn record(&mut self, i: usize, f: &Frame<V>);
 }
 
 impl<V> Record<V> for () {
     #[inline(always)]
-    fn record(&mut self, _: usize, _: V3<V>, _: V3<V>) {}
+    fn record(&mut self, _: usize, _: &Frame<V>) {}
 }
 
 /// The axes `z[i]` and origins `o[i]` of the frames {i+1}.
@@ -151,11 +151,21 @@ struct Axes<V, const N: usize> {
     o: [V3<V>; N],
 }
 
-impl<V, const N: usize> Record<V> for Axes<V, N> {
+impl<V: Copy, const N: usize> Record<V> for Axes<V, N> {
     #[inline(always)]
-    fn record(&mut self, i: usize, z: V3<V>, o: V3<V>) {
-        self.z[i] = z;
-        self.o[i] = o;
+    fn record(&mut self, i: usize, f: &Frame<V>) {
+        self.z[i] = f.z;
+        self.o[i] = f.p;
+    }
+}
+
+/// Every frame {i+1}, whole.
+struct AllFrames<V, const N: usize>([Frame<V>; N]);
+
+impl<V: Copy, const N: usize> Record<V> for AllFrames<V, N> {
+    #[inline(always)]
+    fn record(&mut self, i: usize, f: &Frame<V>) {
+        self.0[i] = *f;
     }
 }
 
@@ -215,7 +225,7 @@ fn walk<T: RealField + Copy, X: Lanes, R: Record<X::V>, const N: usize>(
         let w = f.y.neg_mul_add(x, sa, f.z.scale(x, ca));
         let origin = w.mul_add(x, d, f.x.mul_add(x, x.splat(p.a[i]), f.p));
         f = Frame { x: u.mul_add(x, st, f.x.scale(x, ct)), y: f.x.neg_mul_add(x, st, u.scale(x, ct)), z: w, p: origin };
-        rec.record(i, f.z, f.p);
+        rec.record(i, &f);
     }
     f
 }
@@ -347,6 +357,43 @@ impl<T: RealField + Copy, F: LaneFloat, const N: usize> Kernel for Jacobians<'_,
     }
 }
 
+/// Every link frame of every configuration, `W` at a time.
+struct LinkFrames<'a, T, F, const N: usize> {
+    p: &'a Params<F, N>,
+    qs: &'a [SVector<T, N>],
+    out: &'a mut [[IsometryMatrix3<T>; N]],
+}
+
+impl<T: RealField + Copy, F: LaneFloat, const N: usize> Kernel for LinkFrames<'_, T, F, N> {
+    type F = F;
+    type Output = ();
+    #[inline(always)]
+    fn run<X: Lanes<F = F>>(self, x: X) {
+        let mut b = Buffers::new();
+        let zero = Frame { x: V3::zero(x), y: V3::zero(x), z: V3::zero(x), p: V3::zero(x) };
+        let mut frames = AllFrames([zero; N]);
+        for (q, o) in self.qs.chunks(X::W).zip(self.out.chunks_mut(X::W)) {
+            b.load(q);
+            walk::<T, X, _, N>(x, self.p, &b.q, &mut frames);
+            for i in 0..N {
+                frames.0[i].store(x, &mut b.frame);
+                for (l, frames_l) in o.iter_mut().enumerate() {
+                    let mut v = [T::zero(); 12];
+                    for k in 0..12 {
+                        v[k] = b.frame[k][l].to_real();
+                    }
+                    frames_l[i] = IsometryMatrix3::from_parts(
+                        Translation3::new(v[9], v[10], v[11]),
+                        Rotation3::from_matrix_unchecked(Matrix3::new(
+                            v[0], v[3], v[6], v[1], v[4], v[7], v[2], v[5], v[8],
+                        )),
+                    );
+                }
+            }
+        }
+    }
+}
+
 /// Runs `k` on the best instruction set of the CPU.
 fn dispatch<K: Kernel>(k: K) {
     // `Isa::best` is available, so `run` runs `k` (the scalar set is always available).
@@ -454,6 +501,48 @@ impl<T: RealField + Copy, const N: usize> Chain<T, N> {
         Ok(())
     }
 
+    /// Every link frame of many configurations: `out[k] = self.link_frames_matrix(&qs[k])`, computed
+    /// on SIMD lanes for `f32` and `f64`.
+    ///
+    /// As [`Chain::fk_batch`]: any length, the instruction set chosen at run time, allocation-free, a
+    /// non-finite configuration spoils only its own slot; each frame equals
+    /// [`Chain::link_frames_matrix`]'s to about 1e-15 relative to the chain's size in `f64` and 1e-6
+    /// in `f32`. Other scalar types call [`Chain::link_frames_matrix`] in a loop.
+    ///
+    /// # Errors
+    /// [`KinError::LengthMismatch`] with `what: "out"` if `out.len() != qs.len()`; `out` is then left
+    /// unchanged.
+    ///
+    /// ```
+    /// use kin_core::{Chain, Joint};
+    /// use nalgebra::{IsometryMatrix3, SVector};
+    ///
+    /// let arm: Chain<f64, 2> =
+    ///     Chain::new([Joint::revolute(0.0, 0.0, 0.5, 0.0), Joint::revolute(1.0, 0.3, 0.0, 0.0)])?;
+    /// let qs: Vec<SVector<f64, 2>> = (0..11).map(|k| SVector::from([0.1 * k as f64, -0.2 * k as f64])).collect();
+    /// let mut frames = vec![[IsometryMatrix3::identity(); 2]; qs.len()];
+    /// arm.link_frames_batch(&qs, &mut frames)?;
+    /// for (q, f) in qs.iter().zip(&frames) {
+    ///     for (a, b) in f.iter().zip(arm.link_frames_matrix(q)) {
+    ///         assert!((a.to_homogeneous() - b.to_homogeneous()).abs().max() < 1e-14);
+    ///     }
+    /// }
+    /// # Ok::<(), kin_core::KinError>(())
+    /// ```
+    pub fn link_frames_batch(&self, qs: &[SVector<T, N>], out: &mut [[IsometryMatrix3<T>; N]]) -> Result<(), KinError> {
+        check_len(qs.len(), out.len(), "out")?;
+        if TypeId::of::<T>() == TypeId::of::<f64>() {
+            dispatch(LinkFrames { p: &Params::<f64, N>::new(self), qs, out });
+        } else if TypeId::of::<T>() == TypeId::of::<f32>() {
+            dispatch(LinkFrames { p: &Params::<f32, N>::new(self), qs, out });
+        } else {
+            for (q, o) in qs.iter().zip(out.iter_mut()) {
+                *o = self.link_frames_matrix(q);
+            }
+        }
+        Ok(())
+    }
+
     /// Tool poses and world-frame Jacobians of many configurations from one pass:
     /// `(poses[k], jacobians[k]) = self.fk_and_jacobian(&qs[k])`. As [`Chain::jacobian_batch`].
     ///
@@ -540,6 +629,14 @@ mod tests {
                 }
                 ran += 1;
                 let _ = isa.run(Jacobians { p: &p, qs: &q, poses: None, out: &mut js });
+                let mut frames = vec![[IsometryMatrix3::identity(); 3]; n];
+                let _ = isa.run(LinkFrames { p: &p, qs: &q, out: &mut frames });
+                for k in 0..n {
+                    for (a, b) in frames[k].iter().zip(chain.link_frames_matrix(&q[k])) {
+                        let d = (a.to_homogeneous() - b.to_homogeneous()).abs().max();
+                        assert!(crate::chain::to_f64(d) < tol, "{isa:?}, n {n}, k {k}: link frames");
+                    }
+                }
                 let _ = isa.run(Jacobians { p: &p, qs: &q, poses: Some(&mut both.0), out: &mut both.1 });
                 for k in 0..n {
                     let (rp, rj) = chain.fk_and_jacobian(&q[k]);

@@ -1,0 +1,606 @@
+//! The query object: collisions, clearance and motions of one chain with its sphere model and a
+//! scene.
+
+use kin_core::{Chain, JointKind};
+use nalgebra::{IsometryMatrix3, Point3, RealField, SVector, Vector3};
+
+use crate::distance::{to_box, to_capsule, to_cylinder, to_half_space, to_point, to_sphere};
+use crate::{BodyFrame, CollisionError, Obstacle, Scene, SphereModel};
+
+/// Configurations checked together on the lanes of the batch forward kinematics.
+pub(crate) const CHUNK: usize = 16;
+
+/// Spheres of one body transformed to the world at a time (the inner side of a sphere-pair loop).
+const BLOCK: usize = 32;
+
+/// A body as the checker holds it: its frame, its spheres' range, its bounding ball.
+#[derive(Debug, Clone, Copy)]
+struct BodyData {
+    /// `None`: the world (the fixed part); `Some(i)`: link frame {i+1}.
+    frame: Option<usize>,
+    start: usize,
+    end: usize,
+    /// A ball holding every sphere of the body (centre in the body's frame), radius `bound[3]`.
+    bound: [f64; 4],
+}
+
+/// The nearest pair so far: its distance, what it is, its sphere (index into the checker's spheres),
+/// the other sphere for a pair of bodies, and the direction in which the first sphere's centre
+/// moving increases the distance.
+type Nearest<T> = (T, Collision, usize, Option<usize>, Vector3<T>);
+
+/// A bounded obstacle (not a plane) with a ball that holds it.
+#[derive(Debug, Clone, Copy)]
+struct Bounded {
+    obstacle: Obstacle,
+    bound: [f64; 4],
+}
+
+/// What collides in a configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Collision {
+    /// Two bodies of the robot (indices into [`SphereModel::bodies`], `a < b`, a checked pair).
+    Bodies {
+        /// The first body.
+        a: usize,
+        /// The second body.
+        b: usize,
+    },
+    /// A body and a scene obstacle (for a point cloud, the first point found).
+    Scene {
+        /// The body (index into [`SphereModel::bodies`]).
+        body: usize,
+        /// The obstacle.
+        obstacle: Obstacle,
+    },
+}
+
+/// The signed smallest distance of a configuration, where it is, and its gradient.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Clearance<T: nalgebra::Scalar, const N: usize> {
+    /// The smallest signed distance (metres) over the checked sphere pairs and the sphere–obstacle
+    /// pairs: positive, the gap; negative, the deepest penetration of the pair that decides.
+    pub distance: T,
+    /// `d distance / d q`: how the distance of the deciding pair changes with each joint (metres per
+    /// radian or per metre). Where two pairs tie, the gradient of one of them.
+    pub gradient: SVector<T, N>,
+    /// The pair that decides: for two bodies, the pair; for a scene, the body and obstacle.
+    pub between: Collision,
+}
+
+/// Collision queries for a chain with a sphere model and, optionally, a scene.
+///
+/// Built once (it validates the model against the chain and lays the spheres out); every query then
+/// allocates nothing (except [`CollisionChecker::collisions`], which returns a list). A sphere of a
+/// body on [`BodyFrame::Link`]`(i)` moves with `chain.link_frames(q)[i]`; one on
+/// [`BodyFrame::Base`] stays in the world.
+///
+/// Two solids collide when their signed distance is `<= 0` (touching counts). Self-collision checks
+/// the model's [`SphereModel::checked_pairs`]; every body's spheres are checked against every scene
+/// obstacle. Each query tests each body's bounding ball first and only then its spheres.
+///
+/// Non-finite configurations are refused with [`CollisionError::NonFiniteConfiguration`].
+///
+/// ```
+/// use kin_collision::{Body, BodyFrame, CollisionChecker, Scene, Sphere, SphereModel};
+/// use kin_core::{Chain, Joint};
+/// use nalgebra::{Point3, Vector2, Vector3};
+///
+/// // Two links of 1 m in a plane, one ball of 0.1 m at the end of each.
+/// let arm: Chain<f64, 2> = Chain::new([Joint::revolute(0.0, 0.0, 0.0, 0.0), Joint::revolute(1.0, 0.0, 0.0, 0.0)])?;
+/// let ball = |x: f64| vec![Sphere { center: Point3::new(x, 0.0, 0.0), radius: 0.1 }];
+/// let model = SphereModel::from_parts(
+///     vec![
+///         Body { name: "upper".into(), frame: BodyFrame::Link(0), spheres: ball(0.5) },
+///         Body { name: "fore".into(), frame: BodyFrame::Link(1), spheres: ball(1.0) },
+///     ],
+///     vec![(0, 1)],
+///     vec![],
+///     0.0,
+/// );
+/// let mut scene = Scene::new();
+/// scene.add_plane(Vector3::new(0.0, 1.0, 0.0), -1.0)?; // a wall: everything at y <= -1
+/// let checker = CollisionChecker::new(&arm, &model, Some(&scene))?;
+/// assert!(!checker.collides(&Vector2::new(0.0, 0.0))?);
+/// // Folded back, the fore link's ball comes to the upper link's ball.
+/// assert!(checker.collides(&Vector2::new(0.0, 3.0))?);
+/// // Pointing down, the fore ball reaches y = -2 - 0.1: into the wall.
+/// assert!(checker.collides(&Vector2::new(-std::f64::consts::FRAC_PI_2, 0.0))?);
+/// let c = checker.clearance(&Vector2::new(0.0, 0.0))?;
+/// assert!((c.distance - 0.9).abs() < 1e-12); // the wall is 1 m below the arm's balls, less 0.1
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct CollisionChecker<'a, T, const N: usize> {
+    chain: &'a Chain<T, N>,
+    model: &'a SphereModel,
+    scene: Option<&'a Scene>,
+    bodies: Vec<BodyData>,
+    /// Every sphere, `[x, y, z, r]` in its body's frame, grouped by body.
+    spheres: Vec<[f64; 4]>,
+    pairs: Vec<(usize, usize)>,
+    bounded: Vec<Bounded>,
+    /// The revolute joints.
+    revolute: [bool; N],
+}
+
+/// A ball holding every ball of `s` (a centroid and the largest reach from it), or `None` if empty.
+fn enclosing(s: &[[f64; 4]]) -> Option<[f64; 4]> {
+    if s.is_empty() {
+        return None;
+    }
+    let n = s.len() as f64;
+    let c = [0, 1, 2].map(|k| s.iter().map(|b| b[k]).sum::<f64>() / n);
+    let r = s
+        .iter()
+        .map(|b| ((b[0] - c[0]).powi(2) + (b[1] - c[1]).powi(2) + (b[2] - c[2]).powi(2)).sqrt() + b[3])
+        .fold(0.0, f64::max);
+    // Rounding: widen by a relative hair so that the bound always holds its spheres.
+    Some([c[0], c[1], c[2], r * (1.0 + 1e-12) + 1e-12])
+}
+
+fn point_ball(points: &[Point3<f64>], pad: f64) -> [f64; 4] {
+    let s: Vec<[f64; 4]> = points.iter().map(|p| [p.x, p.y, p.z, pad]).collect();
+    enclosing(&s).unwrap_or([0.0, 0.0, 0.0, pad])
+}
+
+fn bounds_of(scene: &Scene) -> Vec<Bounded> {
+    let mut out = Vec::new();
+    for (i, s) in scene.spheres().iter().enumerate() {
+        out.push(Bounded { obstacle: Obstacle::Sphere(i), bound: [s.center.x, s.center.y, s.center.z, s.radius] });
+    }
+    for (i, b) in scene.boxes().iter().enumerate() {
+        let c = b.center;
+        out.push(Bounded { obstacle: Obstacle::Box(i), bound: [c.x, c.y, c.z, b.half_extents.norm() * (1.0 + 1e-12)] });
+    }
+    for (i, k) in scene.capsules().iter().enumerate() {
+        let ball = point_ball(&[k.a, k.b], k.radius);
+        out.push(Bounded { obstacle: Obstacle::Capsule(i), bound: ball });
+    }
+    for (i, k) in scene.cylinders().iter().enumerate() {
+        let c = nalgebra::center(&k.a, &k.b);
+        let r = ((k.b - k.a).norm() / 2.0).hypot(k.radius) * (1.0 + 1e-12);
+        out.push(Bounded { obstacle: Obstacle::Cylinder(i), bound: [c.x, c.y, c.z, r] });
+    }
+    for (i, c) in scene.point_clouds().iter().enumerate() {
+        if !c.points().is_empty() {
+            out.push(Bounded {
+                obstacle: Obstacle::Point { cloud: i, point: 0 },
+                bound: point_ball(c.points(), c.radius()),
+            });
+        }
+    }
+    out
+}
+
+#[inline(always)]
+fn t<T: RealField + Copy>(x: f64) -> T {
+    T::from_subset(&x)
+}
+
+#[inline(always)]
+fn f<T: RealField + Copy>(x: T) -> f64 {
+    x.to_subset_unchecked()
+}
+
+/// `frame * p`, or `p` for the world.
+#[inline(always)]
+fn place<T: RealField + Copy>(frame: Option<&IsometryMatrix3<T>>, p: &[f64; 4]) -> Vector3<T> {
+    let v = Vector3::new(t::<T>(p[0]), t(p[1]), t(p[2]));
+    match frame {
+        Some(f) => f.rotation * v + f.translation.vector,
+        None => v,
+    }
+}
+
+#[inline(always)]
+fn dist2<T: RealField + Copy>(a: &Vector3<T>, b: &Vector3<T>) -> T {
+    (a - b).norm_squared()
+}
+
+impl<'a, T: RealField + Copy, const N: usize> CollisionChecker<'a, T, N> {
+    /// A checker for `chain` with `model` and, if given, `scene`.
+    ///
+    /// # Errors
+    /// [`CollisionError::InvalidModel`] if a body's frame is a link past the chain's joints, a sphere
+    /// has a non-finite centre or a negative or non-finite radius, or a checked pair names a body
+    /// out of range or the same body twice.
+    pub fn new(
+        chain: &'a Chain<T, N>,
+        model: &'a SphereModel,
+        scene: Option<&'a Scene>,
+    ) -> Result<Self, CollisionError> {
+        let invalid = |problem: String| CollisionError::InvalidModel { problem };
+        let mut bodies = Vec::with_capacity(model.bodies().len());
+        let mut spheres = Vec::new();
+        for body in model.bodies() {
+            let frame = match body.frame {
+                BodyFrame::Base => None,
+                BodyFrame::Link(i) if i < N => Some(i),
+                BodyFrame::Link(i) => {
+                    return Err(invalid(format!("body `{}` is on link {i}, but the chain has {N} joints", body.name)));
+                }
+            };
+            let start = spheres.len();
+            for (k, s) in body.spheres.iter().enumerate() {
+                let ok = s.center.iter().all(|v| v.is_finite()) && s.radius.is_finite() && s.radius >= 0.0;
+                if !ok {
+                    return Err(invalid(format!(
+                        "body `{}`, sphere {k}: {s:?} is not finite and non-negative",
+                        body.name
+                    )));
+                }
+                spheres.push([s.center.x, s.center.y, s.center.z, s.radius]);
+            }
+            let end = spheres.len();
+            let bound = enclosing(&spheres[start..end]).unwrap_or([0.0, 0.0, 0.0, f64::NEG_INFINITY]);
+            bodies.push(BodyData { frame, start, end, bound });
+        }
+        for &(a, b) in model.checked_pairs() {
+            if a >= bodies.len() || b >= bodies.len() || a == b {
+                return Err(invalid(format!("checked pair ({a}, {b}) with {} bodies", bodies.len())));
+            }
+        }
+        let pairs = model.checked_pairs().to_vec();
+        let bounded = scene.map(bounds_of).unwrap_or_default();
+        let revolute = chain.joints().map(|j| j.kind() == JointKind::Revolute);
+        Ok(CollisionChecker { chain, model, scene, bodies, spheres, pairs, bounded, revolute })
+    }
+
+    /// The chain.
+    pub fn chain(&self) -> &'a Chain<T, N> {
+        self.chain
+    }
+
+    /// The sphere model.
+    pub fn model(&self) -> &'a SphereModel {
+        self.model
+    }
+
+    /// The scene, if any.
+    pub fn scene(&self) -> Option<&'a Scene> {
+        self.scene
+    }
+
+    /// The same checker with another scene (or none).
+    pub fn with_scene(self, scene: Option<&'a Scene>) -> Self {
+        let bounded = scene.map(bounds_of).unwrap_or_default();
+        CollisionChecker { scene, bounded, ..self }
+    }
+
+    pub(crate) fn check_finite(q: &SVector<T, N>, configuration: usize) -> Result<(), CollisionError> {
+        match q.iter().position(|v| !v.is_finite()) {
+            Some(joint) => Err(CollisionError::NonFiniteConfiguration { configuration, joint }),
+            None => Ok(()),
+        }
+    }
+
+    /// Whether configuration `q` collides: a checked pair of bodies, or a body and a scene obstacle,
+    /// at signed distance `<= 0`. Stops at the first collision found. Allocates nothing.
+    ///
+    /// # Errors
+    /// [`CollisionError::NonFiniteConfiguration`] if a joint value is NaN or infinite.
+    pub fn collides(&self, q: &SVector<T, N>) -> Result<bool, CollisionError> {
+        Self::check_finite(q, 0)?;
+        Ok(self.collides_in(&self.chain.link_frames_matrix(q)))
+    }
+
+    /// Whether each configuration collides: `out[k] = self.collides(&qs[k])`, with the link frames of
+    /// 16 configurations at a time computed on SIMD lanes ([`Chain::link_frames_batch`]). Any length
+    /// works; allocates nothing.
+    ///
+    /// # Errors
+    /// [`CollisionError::LengthMismatch`] if `out.len() != qs.len()`, and
+    /// [`CollisionError::NonFiniteConfiguration`] naming the first non-finite configuration; in both
+    /// cases nothing is checked (`out` is unchanged).
+    pub fn collides_batch(&self, qs: &[SVector<T, N>], out: &mut [bool]) -> Result<(), CollisionError> {
+        if qs.len() != out.len() {
+            return Err(CollisionError::LengthMismatch { what: "out", expected: qs.len(), found: out.len() });
+        }
+        for (k, q) in qs.iter().enumerate() {
+            Self::check_finite(q, k)?;
+        }
+        let mut frames = [[IsometryMatrix3::identity(); N]; CHUNK];
+        for (q, o) in qs.chunks(CHUNK).zip(out.chunks_mut(CHUNK)) {
+            let frames = &mut frames[..q.len()];
+            // The lengths agree by construction.
+            let _ = self.chain.link_frames_batch(q, frames);
+            for (f, o) in frames.iter().zip(o.iter_mut()) {
+                *o = self.collides_in(f);
+            }
+        }
+        Ok(())
+    }
+
+    /// Whether any of `qs` collides (finite, checked by the caller), and the index of the first in
+    /// `qs` that does.
+    pub(crate) fn first_colliding(&self, qs: &[SVector<T, N>]) -> Option<usize> {
+        let mut frames = [[IsometryMatrix3::identity(); N]; CHUNK];
+        for (c, q) in qs.chunks(CHUNK).enumerate() {
+            let frames = &mut frames[..q.len()];
+            let _ = self.chain.link_frames_batch(q, frames);
+            if let Some(k) = frames.iter().position(|f| self.collides_in(f)) {
+                return Some(c * CHUNK + k);
+            }
+        }
+        None
+    }
+
+    #[inline(always)]
+    fn frame_of<'f>(&self, frames: &'f [IsometryMatrix3<T>; N], body: &BodyData) -> Option<&'f IsometryMatrix3<T>> {
+        body.frame.map(|i| &frames[i])
+    }
+
+    /// Whether the configuration with these link frames collides.
+    fn collides_in(&self, frames: &[IsometryMatrix3<T>; N]) -> bool {
+        let mut block = [(Vector3::zeros(), T::zero()); BLOCK];
+        for &(a, b) in &self.pairs {
+            if self.bodies_touch(frames, a, b, &mut block) {
+                return true;
+            }
+        }
+        match self.scene {
+            Some(scene) => self.bodies.iter().enumerate().any(|(i, _)| self.first_obstacle(frames, i, scene).is_some()),
+            None => false,
+        }
+    }
+
+    /// Whether bodies `a` and `b` touch (bounds first, then sphere by sphere).
+    fn bodies_touch(
+        &self,
+        frames: &[IsometryMatrix3<T>; N],
+        a: usize,
+        b: usize,
+        block: &mut [(Vector3<T>, T); BLOCK],
+    ) -> bool {
+        let (ba, bb) = (&self.bodies[a], &self.bodies[b]);
+        if ba.start == ba.end || bb.start == bb.end {
+            return false;
+        }
+        let (fa, fb) = (self.frame_of(frames, ba), self.frame_of(frames, bb));
+        let reach: T = t(ba.bound[3] + bb.bound[3]);
+        if dist2(&place(fa, &ba.bound), &place(fb, &bb.bound)) > reach * reach {
+            return false;
+        }
+        for chunk in self.spheres[bb.start..bb.end].chunks(BLOCK) {
+            for (slot, s) in block.iter_mut().zip(chunk) {
+                *slot = (place(fb, s), t(s[3]));
+            }
+            for sa in &self.spheres[ba.start..ba.end] {
+                let (ca, ra) = (place(fa, sa), t::<T>(sa[3]));
+                for (cb, rb) in &block[..chunk.len()] {
+                    let r = ra + *rb;
+                    if dist2(&ca, cb) <= r * r {
+                        return true;
+                    }
+                }
+            }
+        }
+        false
+    }
+
+    /// The first obstacle of `scene` that body `i` touches, if any.
+    fn first_obstacle(&self, frames: &[IsometryMatrix3<T>; N], i: usize, scene: &Scene) -> Option<Obstacle> {
+        let body = &self.bodies[i];
+        if body.start == body.end {
+            return None;
+        }
+        let frame = self.frame_of(frames, body);
+        let bc = place(frame, &body.bound);
+        let br: T = t(body.bound[3]);
+        let spheres = &self.spheres[body.start..body.end];
+        for (k, h) in scene.planes().iter().enumerate() {
+            if to_half_space(&bc, br, h).0 <= T::zero()
+                && spheres.iter().any(|s| to_half_space(&place(frame, s), t(s[3]), h).0 <= T::zero())
+            {
+                return Some(Obstacle::Plane(k));
+            }
+        }
+        for o in &self.bounded {
+            let reach: T = t::<T>(o.bound[3]) + br;
+            if dist2(&bc, &Vector3::new(t(o.bound[0]), t(o.bound[1]), t(o.bound[2]))) > reach * reach {
+                continue;
+            }
+            if let Obstacle::Point { cloud, .. } = o.obstacle {
+                let pc = &scene.point_clouds()[cloud];
+                for s in spheres {
+                    let c = place(frame, s);
+                    if pc.any_within([f(c.x), f(c.y), f(c.z)], s[3] + pc.radius()) {
+                        // Name the point: the nearest one (it is within reach).
+                        let point = pc.nearest([f(c.x), f(c.y), f(c.z)]).map_or(0, |(p, _)| p);
+                        return Some(Obstacle::Point { cloud, point });
+                    }
+                }
+                continue;
+            }
+            let touches = spheres
+                .iter()
+                .any(|s| self.obstacle_distance(scene, o.obstacle, &place(frame, s), t(s[3])).0 <= T::zero());
+            if touches {
+                return Some(o.obstacle);
+            }
+        }
+        None
+    }
+
+    /// The signed distance and its direction from a ball to a bounded obstacle (a point: that point).
+    fn obstacle_distance(&self, scene: &Scene, o: Obstacle, c: &Vector3<T>, r: T) -> (T, Vector3<T>) {
+        match o {
+            Obstacle::Sphere(i) => to_sphere(c, r, &scene.spheres()[i]),
+            Obstacle::Box(i) => to_box(c, r, &scene.boxes()[i]),
+            Obstacle::Capsule(i) => to_capsule(c, r, &scene.capsules()[i]),
+            Obstacle::Cylinder(i) => to_cylinder(c, r, &scene.cylinders()[i]),
+            Obstacle::Plane(i) => to_half_space(c, r, &scene.planes()[i]),
+            Obstacle::Point { cloud, point } => {
+                let pc = &scene.point_clouds()[cloud];
+                to_point(c, r, &pc.points()[point], pc.radius())
+            }
+        }
+    }
+
+    /// Everything that collides in configuration `q`: every checked pair of bodies in collision, and
+    /// every body–obstacle pair (one point per body and cloud), sorted.
+    ///
+    /// # Errors
+    /// [`CollisionError::NonFiniteConfiguration`] if a joint value is NaN or infinite.
+    pub fn collisions(&self, q: &SVector<T, N>) -> Result<Vec<Collision>, CollisionError> {
+        Self::check_finite(q, 0)?;
+        let frames = self.chain.link_frames_matrix(q);
+        let mut block = [(Vector3::zeros(), T::zero()); BLOCK];
+        let mut out: Vec<Collision> = self
+            .pairs
+            .iter()
+            .filter(|&&(a, b)| self.bodies_touch(&frames, a, b, &mut block))
+            .map(|&(a, b)| Collision::Bodies { a, b })
+            .collect();
+        if let Some(scene) = self.scene {
+            for (i, body) in self.bodies.iter().enumerate() {
+                let frame = self.frame_of(&frames, body);
+                let spheres = &self.spheres[body.start..body.end];
+                let all = (0..scene.planes().len()).map(Obstacle::Plane).chain(self.bounded.iter().map(|o| o.obstacle));
+                for o in all {
+                    if let Obstacle::Point { cloud, .. } = o {
+                        let pc = &scene.point_clouds()[cloud];
+                        let hit = spheres.iter().find_map(|s| {
+                            let c = place(frame, s);
+                            let c = [f(c.x), f(c.y), f(c.z)];
+                            pc.nearest(c).filter(|&(_, d)| d <= s[3] + pc.radius()).map(|(p, _)| p)
+                        });
+                        if let Some(point) = hit {
+                            out.push(Collision::Scene { body: i, obstacle: Obstacle::Point { cloud, point } });
+                        }
+                    } else if spheres
+                        .iter()
+                        .any(|s| self.obstacle_distance(scene, o, &place(frame, s), t(s[3])).0 <= T::zero())
+                    {
+                        out.push(Collision::Scene { body: i, obstacle: o });
+                    }
+                }
+            }
+        }
+        out.sort();
+        Ok(out)
+    }
+
+    /// [`CollisionChecker::collisions`] by name: each pair as (body, body) or (body, obstacle), the
+    /// bodies by [`crate::Body::name`] and the obstacles as `box 2`, `points 0 (point 17)`, ...
+    ///
+    /// # Errors
+    /// As [`CollisionChecker::collisions`].
+    pub fn colliding_pairs(&self, q: &SVector<T, N>) -> Result<Vec<(String, String)>, CollisionError> {
+        let name = |i: usize| self.model.bodies()[i].name.clone();
+        Ok(self
+            .collisions(q)?
+            .into_iter()
+            .map(|c| match c {
+                Collision::Bodies { a, b } => (name(a), name(b)),
+                Collision::Scene { body, obstacle } => (name(body), obstacle.to_string()),
+            })
+            .collect())
+    }
+
+    /// The clearance of configuration `q`: the smallest signed distance over the checked sphere pairs
+    /// and the sphere–obstacle pairs, the pair that decides, and the distance's gradient with respect
+    /// to `q` (through the link Jacobians at the two sphere centres). Exact for the spheres: the
+    /// bodies' bounds only prune pairs that cannot be nearer. Allocates nothing.
+    ///
+    /// Generic in the chain's scalar: with dual numbers the distance carries its own derivative.
+    ///
+    /// # Errors
+    /// [`CollisionError::NonFiniteConfiguration`] if a joint value is NaN or infinite;
+    /// [`CollisionError::NothingToCheck`] if there is no checked pair with spheres and no obstacle.
+    pub fn clearance(&self, q: &SVector<T, N>) -> Result<Clearance<T, N>, CollisionError> {
+        Self::check_finite(q, 0)?;
+        let frames = self.chain.link_frames_matrix(q);
+        // The best so far: distance, the two sphere indices (or sphere and obstacle), the direction.
+        let mut best: Option<Nearest<T>> = None;
+        let better = |d: T, best: &Option<Nearest<T>>| {
+            best.as_ref().is_none_or(|b| d < b.0)
+        };
+        for &(a, b) in &self.pairs {
+            let (ba, bb) = (&self.bodies[a], &self.bodies[b]);
+            if ba.start == ba.end || bb.start == bb.end {
+                continue;
+            }
+            let (fa, fb) = (self.frame_of(&frames, ba), self.frame_of(&frames, bb));
+            let gap = (place(fa, &ba.bound) - place(fb, &bb.bound)).norm() - t(ba.bound[3] + bb.bound[3]);
+            if !better(gap, &best) {
+                continue;
+            }
+            for ia in ba.start..ba.end {
+                let ca = place(fa, &self.spheres[ia]);
+                for ib in bb.start..bb.end {
+                    let sb = &self.spheres[ib];
+                    let v = ca - place(fb, sb);
+                    let n = v.norm();
+                    let d = n - t(self.spheres[ia][3] + sb[3]);
+                    let u = if n > T::zero() { v / n } else { Vector3::z() };
+                    if better(d, &best) {
+                        best = Some((d, Collision::Bodies { a, b }, ia, Some(ib), u));
+                    }
+                }
+            }
+        }
+        if let Some(scene) = self.scene {
+            for (i, body) in self.bodies.iter().enumerate() {
+                let frame = self.frame_of(&frames, body);
+                let bc = place(frame, &body.bound);
+                let br: T = t(body.bound[3]);
+                for ia in body.start..body.end {
+                    let s = &self.spheres[ia];
+                    let (c, r) = (place(frame, s), t::<T>(s[3]));
+                    for k in 0..scene.planes().len() {
+                        let (d, u) = to_half_space(&c, r, &scene.planes()[k]);
+                        if better(d, &best) {
+                            best = Some((d, Collision::Scene { body: i, obstacle: Obstacle::Plane(k) }, ia, None, u));
+                        }
+                    }
+                }
+                for o in &self.bounded {
+                    let oc = Vector3::new(t::<T>(o.bound[0]), t(o.bound[1]), t(o.bound[2]));
+                    if !better((bc - oc).norm() - br - t(o.bound[3]), &best) {
+                        continue;
+                    }
+                    for ia in body.start..body.end {
+                        let s = &self.spheres[ia];
+                        let (c, r) = (place(frame, s), t::<T>(s[3]));
+                        let obstacle = match o.obstacle {
+                            Obstacle::Point { cloud, .. } => {
+                                match scene.point_clouds()[cloud].nearest([f(c.x), f(c.y), f(c.z)]) {
+                                    Some((point, _)) => Obstacle::Point { cloud, point },
+                                    None => continue,
+                                }
+                            }
+                            other => other,
+                        };
+                        let (d, u) = self.obstacle_distance(scene, obstacle, &c, r);
+                        if better(d, &best) {
+                            best = Some((d, Collision::Scene { body: i, obstacle }, ia, None, u));
+                        }
+                    }
+                }
+            }
+        }
+        let Some((distance, between, ia, ib, u)) = best else { return Err(CollisionError::NothingToCheck) };
+        // d distance / dq = u . (J_a(c_a) - J_b(c_b)) for two spheres, u . J_a(c_a) for an obstacle.
+        let mut gradient = self.point_gradient(&frames, ia, &u);
+        if let Some(ib) = ib {
+            gradient -= self.point_gradient(&frames, ib, &u);
+        }
+        Ok(Clearance { distance, gradient, between })
+    }
+
+    /// `u . J(c)`: the rate at which the centre of sphere `s` moves along `u`, per joint.
+    fn point_gradient(&self, frames: &[IsometryMatrix3<T>; N], s: usize, u: &Vector3<T>) -> SVector<T, N> {
+        let mut g = SVector::zeros();
+        let Some(body) = self.bodies.iter().find(|b| (b.start..b.end).contains(&s)) else { return g };
+        let Some(last) = body.frame else { return g };
+        let c = place(Some(&frames[last]), &self.spheres[s]);
+        for k in 0..=last {
+            let z = frames[k].rotation.matrix().column(2).into_owned();
+            let o = frames[k].translation.vector;
+            g[k] = if self.revolute[k] { u.dot(&z.cross(&(c - o))) } else { u.dot(&z) };
+        }
+        g
+    }
+}
