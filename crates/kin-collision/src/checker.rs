@@ -514,9 +514,7 @@ impl<'a, T: RealField + Copy, const N: usize> CollisionChecker<'a, T, N> {
         let frames = self.chain.link_frames_matrix(q);
         // The best so far: distance, the two sphere indices (or sphere and obstacle), the direction.
         let mut best: Option<Nearest<T>> = None;
-        let better = |d: T, best: &Option<Nearest<T>>| {
-            best.as_ref().is_none_or(|b| d < b.0)
-        };
+        let better = |d: T, best: &Option<Nearest<T>>| best.as_ref().is_none_or(|b| d < b.0);
         for &(a, b) in &self.pairs {
             let (ba, bb) = (&self.bodies[a], &self.bodies[b]);
             if ba.start == ba.end || bb.start == bb.end {
