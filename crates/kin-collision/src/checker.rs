@@ -86,13 +86,13 @@ pub struct Clearance<T: nalgebra::Scalar, const N: usize> {
 /// use kin_core::{Chain, Joint};
 /// use nalgebra::{Point3, Vector2, Vector3};
 ///
-/// // Two links of 1 m in a plane, one ball of 0.1 m at the end of each.
+/// // Two links of 1 m in a plane, a ball of 0.1 m half way along each.
 /// let arm: Chain<f64, 2> = Chain::new([Joint::revolute(0.0, 0.0, 0.0, 0.0), Joint::revolute(1.0, 0.0, 0.0, 0.0)])?;
 /// let ball = |x: f64| vec![Sphere { center: Point3::new(x, 0.0, 0.0), radius: 0.1 }];
 /// let model = SphereModel::from_parts(
 ///     vec![
 ///         Body { name: "upper".into(), frame: BodyFrame::Link(0), spheres: ball(0.5) },
-///         Body { name: "fore".into(), frame: BodyFrame::Link(1), spheres: ball(1.0) },
+///         Body { name: "fore".into(), frame: BodyFrame::Link(1), spheres: ball(0.5) },
 ///     ],
 ///     vec![(0, 1)],
 ///     vec![],
@@ -104,10 +104,11 @@ pub struct Clearance<T: nalgebra::Scalar, const N: usize> {
 /// assert!(!checker.collides(&Vector2::new(0.0, 0.0))?);
 /// // Folded back, the fore link's ball comes to the upper link's ball.
 /// assert!(checker.collides(&Vector2::new(0.0, 3.0))?);
-/// // Pointing down, the fore ball reaches y = -2 - 0.1: into the wall.
+/// // Pointing down, the fore ball reaches y = -1.5 - 0.1: into the wall.
 /// assert!(checker.collides(&Vector2::new(-std::f64::consts::FRAC_PI_2, 0.0))?);
 /// let c = checker.clearance(&Vector2::new(0.0, 0.0))?;
-/// assert!((c.distance - 0.9).abs() < 1e-12); // the wall is 1 m below the arm's balls, less 0.1
+/// assert!((c.distance - 0.8).abs() < 1e-12); // the two balls, 1 m apart, less their radii
+/// assert_eq!(c.between, kin_collision::Collision::Bodies { a: 0, b: 1 });
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone)]

@@ -150,6 +150,14 @@ pub enum DynIkError<T: Debug + Display> {
         /// The best configuration found.
         best: DynSolution<T>,
     },
+    /// As [`IkError::InCollision`].
+    #[error("every answer found collides ({attempts} attempts)")]
+    InCollision {
+        /// The first converged answer, in collision.
+        best: DynSolution<T>,
+        /// Attempts made.
+        attempts: usize,
+    },
 }
 
 impl<T: RealField + Copy, const N: usize> From<IkError<T, N>> for DynIkError<T> {
@@ -161,6 +169,9 @@ impl<T: RealField + Copy, const N: usize> From<IkError<T, N>> for DynIkError<T> 
             IkError::InvalidSettings(why) => DynIkError::InvalidSettings(why),
             IkError::Unreachable { distance, reach } => DynIkError::Unreachable { distance, reach },
             IkError::NotConverged { best } => DynIkError::NotConverged { best: DynSolution::from(&best) },
+            IkError::InCollision { best, attempts } => {
+                DynIkError::InCollision { best: DynSolution::from(&best), attempts }
+            }
         }
     }
 }

@@ -14,6 +14,8 @@ use crate::Solution;
 /// - `NotConverged`: the iteration budget ran out (or every restart did); `best` is the best
 ///   configuration found, finite and within the limits (under the clamping policy), with its errors.
 ///   Retry from another seed, wrap the solver in [`Restarts`](crate::Restarts), or accept `best`.
+/// - `InCollision`: a collision-aware wrapper (kin-collision's `CollisionFree`) found answers, but
+///   every one collides; `best` meets the target in collision. Allow more restarts or move the target.
 #[derive(Debug, Clone, thiserror::Error)]
 #[non_exhaustive]
 pub enum IkError<T: Debug + Display, const N: usize> {
@@ -48,5 +50,13 @@ pub enum IkError<T: Debug + Display, const N: usize> {
     NotConverged {
         /// The best configuration found, by the weighted error.
         best: Solution<T, N>,
+    },
+    /// Every answer a collision-aware solver found collides (with the robot itself or its scene).
+    #[error("every answer found collides ({attempts} attempts)")]
+    InCollision {
+        /// The answer of the first attempt that converged: it meets the target but collides.
+        best: Solution<T, N>,
+        /// Attempts made.
+        attempts: usize,
     },
 }

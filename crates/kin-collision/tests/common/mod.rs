@@ -110,7 +110,7 @@ pub fn mixed_scene(count: usize, seed: u64) -> Scene {
     s.add_plane(Vector3::z(), -0.05).unwrap();
     for k in 0..count.saturating_sub(1) {
         // In a shell 0.5-1.1 m from the base's axis, so that many configurations are free.
-        let (angle, reach, z) = (u(-3.14, 3.14), u(0.55, 1.1), u(0.0, 1.2));
+        let (angle, reach, z) = (u(-std::f64::consts::PI, std::f64::consts::PI), u(0.55, 1.1), u(0.0, 1.2));
         let c = Point3::new(reach * angle.cos(), reach * angle.sin(), z);
         let size = u(0.02, 0.08);
         match k % 4 {
