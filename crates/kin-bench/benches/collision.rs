@@ -1,0 +1,81 @@
+//! Collision checks on the Panda: `cargo bench -p kin-bench --bench collision`.
+//!
+//! The sphere model is the hand-made 64-sphere Panda model of kin-collision's tests
+//! (`crates/kin-collision/tests/common/mod.rs`: balls along the segments between link frames), not a
+//! model fitted to the Panda's meshes. Rows, each over the same 1024 random configurations within
+//! the limits (about half of them in self-collision with this model):
+//! - `self/single` and `self/batch`: self-collision only, one `collides` call per configuration, and
+//!   one `collides_batch` call over all of them;
+//! - `scene100/batch`: with a scene of 99 mixed primitives (balls, boxes, capsules, cylinders) around
+//!   the workspace and a floor;
+//! - `cloud100k/single`: with a 10^5-point cloud on a table top in front of the robot;
+//! - `ik/scene100`: collision-free IK (`CollisionFree` around `DampedLeastSquares::for_restarts`, 50
+//!   restarts) of 64 pose targets taken from configurations clear of the 100-primitive scene by 1 cm,
+//!   from random seeds.
+//!
+//! Criterion's throughput reads in configurations (or solves) per second.
+
+use std::hint::black_box;
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use kin_collision::{CollisionChecker, CollisionFree};
+use kin_ik::{DampedLeastSquares, IkSolver, Target};
+
+#[path = "../../kin-collision/tests/common/mod.rs"]
+mod common;
+
+const COUNT: usize = 1024;
+
+fn collision(c: &mut Criterion) {
+    let chain = kin_robots::panda::<f64>();
+    let model = common::panda_model();
+    let qs = kin_bench::configurations(&chain, COUNT);
+    let mut out = vec![false; COUNT];
+    let scene = common::mixed_scene(100, 3);
+    let cloud = common::table_cloud(100_000, 0.3, 1);
+    println!("lanes: {}", kin_core::batch_instruction_set());
+    let mut group = c.benchmark_group("collision/panda");
+    group.throughput(Throughput::Elements(COUNT as u64));
+
+    let own = CollisionChecker::new(&chain, &model, None).unwrap();
+    let free = qs.iter().filter(|q| !own.collides(q).unwrap()).count();
+    println!("self: {free} of {COUNT} configurations free");
+    group.bench_function("self/single", |b| {
+        b.iter(|| black_box(&qs).iter().filter(|q| own.collides(q).unwrap()).count())
+    });
+    group.bench_function("self/batch", |b| b.iter(|| own.collides_batch(black_box(&qs), &mut out).is_ok()));
+
+    let with_scene = CollisionChecker::new(&chain, &model, Some(&scene)).unwrap();
+    let free = qs.iter().filter(|q| !with_scene.collides(q).unwrap()).count();
+    println!("scene100: {free} of {COUNT} configurations free");
+    group.bench_function("scene100/single", |b| {
+        b.iter(|| black_box(&qs).iter().filter(|q| with_scene.collides(q).unwrap()).count())
+    });
+    group.bench_function("scene100/batch", |b| b.iter(|| with_scene.collides_batch(black_box(&qs), &mut out).is_ok()));
+
+    let with_cloud = CollisionChecker::new(&chain, &model, Some(&cloud)).unwrap();
+    let free = qs.iter().filter(|q| !with_cloud.collides(q).unwrap()).count();
+    println!("cloud100k: {free} of {COUNT} configurations free");
+    group.bench_function("cloud100k/batch", |b| b.iter(|| with_cloud.collides_batch(black_box(&qs), &mut out).is_ok()));
+
+    // Collision-free IK: targets from configurations clear of the scene (and of the robot) by 1 cm.
+    let mut rng = kin_core::SplitMix64::new(77);
+    let mut targets = Vec::new();
+    while targets.len() < 64 {
+        let q = chain.random_configuration(&mut rng);
+        if with_scene.clearance(&q).unwrap().distance > 0.01 {
+            targets.push((Target::Pose(chain.fk(&q)), chain.random_configuration(&mut rng)));
+        }
+    }
+    let solver = CollisionFree::new(DampedLeastSquares::for_restarts(), with_scene.clone()).with_restarts(50);
+    let solved = targets.iter().filter(|(t, s)| solver.solve(&chain, t, s).is_ok()).count();
+    println!("ik/scene100: {solved} of {} targets solved collision-free", targets.len());
+    group.throughput(Throughput::Elements(targets.len() as u64));
+    group.bench_function("ik/scene100", |b| {
+        b.iter(|| black_box(&targets).iter().filter(|(t, s)| solver.solve(&chain, t, s).is_ok()).count())
+    });
+    group.finish();
+}
+
+criterion_group!(benches, collision);
+criterion_main!(benches);
