@@ -36,6 +36,119 @@ struct Bounded {
     bound: [f64; 4],
 }
 
+/// A uniform grid over the bounded obstacles' balls (point clouds apart): each cell lists the
+/// obstacles whose ball's box overlaps it, so that a body meets only the obstacles near it.
+#[derive(Debug, Clone, Default)]
+struct ObstacleGrid {
+    lo: [f64; 3],
+    cell: f64,
+    dims: [usize; 3],
+    /// `items[start[c]..start[c + 1]]` are indices into the checker's `bounded` for cell `c`.
+    start: Vec<u32>,
+    items: Vec<u32>,
+}
+
+impl ObstacleGrid {
+    /// The grid over `bounded[k]` for every `k` in `members`: cells about twice the obstacles'
+    /// mean diameter, at most 32768 of them.
+    fn new(bounded: &[Bounded], members: &[usize]) -> Self {
+        if members.is_empty() {
+            return ObstacleGrid::default();
+        }
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        let mut mean = 0.0;
+        for &k in members {
+            let b = &bounded[k].bound;
+            for a in 0..3 {
+                lo[a] = lo[a].min(b[a] - b[3]);
+                hi[a] = hi[a].max(b[a] + b[3]);
+            }
+            mean += 2.0 * b[3] / members.len() as f64;
+        }
+        let ext = [0, 1, 2].map(|a| hi[a] - lo[a]);
+        let span = ext.iter().cloned().fold(0.0, f64::max).max(1e-9);
+        let mut cell = (2.0 * mean).max(span / 32.0);
+        let count = |c: f64| ext.iter().map(|e| (e / c).floor() as usize + 1).product::<usize>();
+        while count(cell) > 32_768 {
+            cell *= 1.25;
+        }
+        let dims = [0, 1, 2].map(|a| (ext[a] / cell).floor() as usize + 1);
+        let mut grid =
+            ObstacleGrid { lo, cell, dims, start: vec![0; dims[0] * dims[1] * dims[2] + 1], items: Vec::new() };
+        // Two passes: count, then fill.
+        for pass in 0..2 {
+            let mut fill = grid.start.clone();
+            for &k in members {
+                let b = bounded[k].bound;
+                let Some(r) = grid.ranges([b[0], b[1], b[2]], b[3]) else { continue };
+                for z in r[2].0..=r[2].1 {
+                    for y in r[1].0..=r[1].1 {
+                        for x in r[0].0..=r[0].1 {
+                            let c = (z * dims[1] + y) * dims[0] + x;
+                            if pass == 0 {
+                                grid.start[c + 1] += 1;
+                            } else {
+                                grid.items[fill[c] as usize] = k as u32;
+                                fill[c] += 1;
+                            }
+                        }
+                    }
+                }
+            }
+            if pass == 0 {
+                for c in 0..grid.start.len() - 1 {
+                    grid.start[c + 1] += grid.start[c];
+                }
+                grid.items = vec![0; grid.start.last().copied().unwrap_or(0) as usize];
+            }
+        }
+        grid
+    }
+
+    /// The cell ranges along each axis that the box of the ball `(c, r)` overlaps, or `None` if it
+    /// misses the grid (or the grid is empty).
+    #[inline]
+    fn ranges(&self, c: [f64; 3], r: f64) -> Option<[(usize, usize); 3]> {
+        if self.start.is_empty() {
+            return None;
+        }
+        let mut out = [(0, 0); 3];
+        for a in 0..3 {
+            let top = self.lo[a] + self.dims[a] as f64 * self.cell;
+            if !(c[a] + r >= self.lo[a] && c[a] - r <= top) {
+                return None;
+            }
+            let last = self.dims[a] - 1;
+            let i0 = (((c[a] - r - self.lo[a]) / self.cell).max(0.0) as usize).min(last);
+            let i1 = (((c[a] + r - self.lo[a]) / self.cell).max(0.0) as usize).min(last);
+            out[a] = (i0, i1);
+        }
+        Some(out)
+    }
+
+    /// Calls `f` on the obstacles listed in the cells the ball `(c, r)` overlaps (an obstacle in
+    /// several of them more than once) until it returns `Some`.
+    #[inline]
+    fn find<R>(&self, c: [f64; 3], r: f64, mut f: impl FnMut(usize) -> Option<R>) -> Option<R> {
+        let ranges = self.ranges(c, r)?;
+        for z in ranges[2].0..=ranges[2].1 {
+            for y in ranges[1].0..=ranges[1].1 {
+                let row = (z * self.dims[1] + y) * self.dims[0];
+                for x in ranges[0].0..=ranges[0].1 {
+                    let (a, b) = (self.start[row + x] as usize, self.start[row + x + 1] as usize);
+                    for &k in &self.items[a..b] {
+                        if let Some(found) = f(k as usize) {
+                            return Some(found);
+                        }
+                    }
+                }
+            }
+        }
+        None
+    }
+}
+
 /// What collides in a configuration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub enum Collision {
@@ -121,6 +234,9 @@ pub struct CollisionChecker<'a, T, const N: usize> {
     spheres: Vec<[f64; 4]>,
     pairs: Vec<(usize, usize)>,
     bounded: Vec<Bounded>,
+    /// The grid over `bounded` without the point clouds, and the clouds' indices in `bounded`.
+    grid: ObstacleGrid,
+    clouds: Vec<usize>,
     /// The revolute joints.
     revolute: [bool; N],
 }
@@ -172,6 +288,16 @@ fn bounds_of(scene: &Scene) -> Vec<Bounded> {
         }
     }
     out
+}
+
+/// The bounded obstacles of `scene`, the grid over those that are not point clouds, and the
+/// clouds' indices.
+fn broadphase(scene: &Scene) -> (Vec<Bounded>, ObstacleGrid, Vec<usize>) {
+    let bounded = bounds_of(scene);
+    let (clouds, solids): (Vec<usize>, Vec<usize>) =
+        (0..bounded.len()).partition(|&k| matches!(bounded[k].obstacle, Obstacle::Point { .. }));
+    let grid = ObstacleGrid::new(&bounded, &solids);
+    (bounded, grid, clouds)
 }
 
 #[inline(always)]
@@ -243,9 +369,10 @@ impl<'a, T: RealField + Copy, const N: usize> CollisionChecker<'a, T, N> {
             }
         }
         let pairs = model.checked_pairs().to_vec();
-        let bounded = scene.map(bounds_of).unwrap_or_default();
         let revolute = chain.joints().map(|j| j.kind() == JointKind::Revolute);
-        Ok(CollisionChecker { chain, model, scene, bodies, spheres, pairs, bounded, revolute })
+        let empty = (Vec::new(), ObstacleGrid::default(), Vec::new());
+        let (bounded, grid, clouds) = scene.map(broadphase).unwrap_or(empty);
+        Ok(CollisionChecker { chain, model, scene, bodies, spheres, pairs, bounded, grid, clouds, revolute })
     }
 
     /// The chain.
@@ -265,8 +392,9 @@ impl<'a, T: RealField + Copy, const N: usize> CollisionChecker<'a, T, N> {
 
     /// The same checker with another scene (or none).
     pub fn with_scene(self, scene: Option<&'a Scene>) -> Self {
-        let bounded = scene.map(bounds_of).unwrap_or_default();
-        CollisionChecker { scene, bounded, ..self }
+        let empty = (Vec::new(), ObstacleGrid::default(), Vec::new());
+        let (bounded, grid, clouds) = scene.map(broadphase).unwrap_or(empty);
+        CollisionChecker { scene, bounded, grid, clouds, ..self }
     }
 
     pub(crate) fn check_finite(q: &SVector<T, N>, configuration: usize) -> Result<(), CollisionError> {
@@ -397,28 +525,35 @@ impl<'a, T: RealField + Copy, const N: usize> CollisionChecker<'a, T, N> {
                 return Some(Obstacle::Plane(k));
             }
         }
-        for o in &self.bounded {
+        // The solids near the body (by the grid), then the point clouds.
+        let near = |o: &Bounded| {
             let reach: T = t::<T>(o.bound[3]) + br;
-            if dist2(&bc, &Vector3::new(t(o.bound[0]), t(o.bound[1]), t(o.bound[2]))) > reach * reach {
+            dist2(&bc, &Vector3::new(t(o.bound[0]), t(o.bound[1]), t(o.bound[2]))) <= reach * reach
+        };
+        let solid = self.grid.find([f(bc.x), f(bc.y), f(bc.z)], body.bound[3], |k| {
+            let o = &self.bounded[k];
+            let touches = near(o)
+                && spheres
+                    .iter()
+                    .any(|s| self.obstacle_distance(scene, o.obstacle, &place(frame, s), t(s[3])).0 <= T::zero());
+            touches.then_some(o.obstacle)
+        });
+        if solid.is_some() {
+            return solid;
+        }
+        for o in self.clouds.iter().map(|&k| &self.bounded[k]) {
+            let Obstacle::Point { cloud, .. } = o.obstacle else { continue };
+            if !near(o) {
                 continue;
             }
-            if let Obstacle::Point { cloud, .. } = o.obstacle {
-                let pc = &scene.point_clouds()[cloud];
-                for s in spheres {
-                    let c = place(frame, s);
-                    if pc.any_within([f(c.x), f(c.y), f(c.z)], s[3] + pc.radius()) {
-                        // Name the point: the nearest one (it is within reach).
-                        let point = pc.nearest([f(c.x), f(c.y), f(c.z)]).map_or(0, |(p, _)| p);
-                        return Some(Obstacle::Point { cloud, point });
-                    }
+            let pc = &scene.point_clouds()[cloud];
+            for s in spheres {
+                let c = place(frame, s);
+                if pc.any_within([f(c.x), f(c.y), f(c.z)], s[3] + pc.radius()) {
+                    // Name the point: the nearest one (it is within reach).
+                    let point = pc.nearest([f(c.x), f(c.y), f(c.z)]).map_or(0, |(p, _)| p);
+                    return Some(Obstacle::Point { cloud, point });
                 }
-                continue;
-            }
-            let touches = spheres
-                .iter()
-                .any(|s| self.obstacle_distance(scene, o.obstacle, &place(frame, s), t(s[3])).0 <= T::zero());
-            if touches {
-                return Some(o.obstacle);
             }
         }
         None

@@ -34,8 +34,8 @@ impl PartialEq for PointCloud {
 }
 
 impl PointCloud {
-    /// A cloud over finite `points` (the caller checks), with its grid: about one cell per point, cubic
-    /// cells, at most 2^24 cells.
+    /// A cloud over finite `points` (the caller checks), with its grid: cubic cells, about one cell per
+    /// four points, at most 2^24 cells.
     pub(crate) fn new(points: Vec<Point3<f64>>, radius: f64) -> Self {
         let mut lo = [f64::INFINITY; 3];
         let mut hi = [f64::NEG_INFINITY; 3];
@@ -55,7 +55,7 @@ impl PointCloud {
         let vol: f64 = ext.iter().map(|e| e.max(span * 1e-3)).product();
         let mut cell = (vol / n).cbrt().max(span / 256.0);
         let cells = |c: f64| ext.iter().map(|e| (e / c).floor() as usize + 1).product::<usize>();
-        while cells(cell) as f64 > (2.0 * n).min(16_777_216.0) {
+        while cells(cell) as f64 > (n / 4.0).clamp(1.0, 16_777_216.0) {
             cell *= 1.25;
         }
         let dims = [0, 1, 2].map(|k| (ext[k] / cell).floor() as usize + 1);
