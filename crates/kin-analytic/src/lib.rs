@@ -104,6 +104,10 @@ pub struct Analytic<T: nalgebra::Scalar, const N: usize> {
     /// Every joint's axis and the tool pose at `q = 0`: joints locked after the free ones move only
     /// the tool, by these axes.
     rest: Model<T, N>,
+    /// The square of the chain's reach bound (with a hair of slack) from the base origin; `T`'s
+    /// largest value for a chain without one. A target farther away has no solution, and is
+    /// refused before any square of its coordinates can overflow.
+    reach2: T,
 }
 
 fn cv<T: RealField + Copy>(x: f64) -> T {
@@ -232,7 +236,21 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
             settings: Settings::default(),
             windows: chain.joints().map(|j| Window::of(&j)),
             rest: model(chain, &core::array::from_fn(|i| i), &SVector::zeros()),
+            reach2: Self::reach2(chain),
         })
+    }
+
+    /// The `reach2` field of a solver for `chain`.
+    fn reach2(chain: &Chain<T, N>) -> T {
+        let largest = T::max_value().unwrap_or(T::one() / T::default_epsilon());
+        let reach = chain.reach_bound().map(|r| r * cv(1.0 + 1e-6) + T::default_epsilon());
+        reach.map(|r| r * r).filter(|r2| r2.is_finite()).unwrap_or(largest)
+    }
+
+    /// Whether the tool position `p` (world frame) is within the chain's reach: false also when the
+    /// square of its distance overflows, and for NaN.
+    fn within_reach(&self, p: &Vector3<T>) -> bool {
+        (p - self.chain.base().translation.vector).norm_squared() <= self.reach2
     }
 
     /// The configuration with the free joints at 0 and the others at `v`.
@@ -341,7 +359,9 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
     /// about 1e-8), and to 1e-10 m and rad (f64) after Newton polishing on a nearly special chain (a
     /// branch that does not polish is dropped). No heap allocation.
     ///
-    /// An unreachable pose, a pose or seed with a non-finite entry, or a chain without a pose family
+    /// An unreachable pose (one beyond [`Chain::reach_bound`] is refused before any arithmetic, so
+    /// a pose at any finite distance, up to `f64::MAX`, gives no solutions rather than overflowed
+    /// ones), a pose or seed with a non-finite entry, or a chain without a pose family
     /// (fewer than six joints) gives no solutions.
     ///
     /// ```
@@ -377,6 +397,9 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
         seed: &SVector<T, N>,
         out: &mut Solutions<T, N>,
     ) {
+        if !self.within_reach(p) {
+            return;
+        }
         let prepared = match plan.fixed {
             // Only the tool moves with joints locked after the free ones.
             Some(f) if N > 6 => {
@@ -489,7 +512,8 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
     /// joints outside the position family (see [`Analytic::position_locked_joints`]) keep the seed's
     /// values, clamped into their limits.
     ///
-    /// A non-finite point or seed, an unreachable point, or a chain without a position family gives no
+    /// A non-finite point or seed, an unreachable point (one beyond [`Chain::reach_bound`] at any
+    /// finite distance, as for poses), or a chain without a position family gives no
     /// solutions.
     ///
     /// ```
@@ -519,6 +543,9 @@ impl<T: RealField + Copy, const N: usize> Analytic<T, N> {
     }
 
     fn position_at(&self, plan: &PositionPlan<T>, p: &Vector3<T>, seed: &SVector<T, N>, out: &mut Solutions<T, N>) {
+        if !self.within_reach(p) {
+            return;
+        }
         let rebuilt;
         let (prepared, x, dev) = match &plan.fixed {
             Some((pr, _, dev)) if N > 3 => (pr, self.tool_at(&plan.free, seed, false).1, *dev),

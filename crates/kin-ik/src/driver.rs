@@ -158,7 +158,7 @@ pub(crate) fn to_f64<T: RealField + Copy>(x: T) -> f64 {
 }
 
 /// Checks what can be checked before iterating, in the order [`IkError`] documents: settings (the
-/// driver's, then the rule's), target, weights, seed and reach.
+/// driver's, then the rule's), target, weights, seed, reach and range.
 fn validate<T: RealField + Copy, const N: usize, R: StepRule>(
     rule: &R,
     settings: &Settings,
@@ -180,7 +180,8 @@ fn validate<T: RealField + Copy, const N: usize, R: StepRule>(
     if let Some(joint) = seed.iter().position(|x| !x.is_finite()) {
         return Err(IkError::NonFiniteSeed { joint });
     }
-    check_reach(settings, chain, target)
+    check_reach(settings, chain, target)?;
+    check_range(settings, chain, target)
 }
 
 /// Refuses a target that no configuration can meet within the position tolerance, judged only by
@@ -188,6 +189,8 @@ fn validate<T: RealField + Copy, const N: usize, R: StepRule>(
 /// does its projection onto the weighted axes; so if the target's distance over those axes exceeds
 /// `reach` by `excess`, the weighted position error is at least `min weight * excess`. Only when that
 /// exceeds the tolerance is the target refused: a target weighted only in z, at x = 100 m, is not.
+/// The distance is scaled (finite for every finite target short of `T`'s largest value), and a
+/// distance that overflows even so is refused too.
 fn check_reach<T: RealField + Copy, const N: usize>(
     settings: &Settings,
     chain: &Chain<T, N>,
@@ -196,22 +199,42 @@ fn check_reach<T: RealField + Copy, const N: usize>(
     let Some(reach) = chain.reach_bound() else { return Ok(()) };
     let w = target.weights();
     let d = target.position().coords - chain.base().translation.vector;
-    let (mut distance2, mut lightest) = (T::zero(), None::<T>);
+    let (mut axes, mut lightest) = ([T::zero(); 3], None::<T>);
     for i in 0..3 {
         if w[i] > T::zero() {
-            distance2 += d[i] * d[i];
+            axes[i] = d[i];
             lightest = Some(lightest.map_or(w[i], |m: T| m.min(w[i])));
         }
     }
     let Some(lightest) = lightest else { return Ok(()) };
-    let distance = distance2.sqrt();
+    let distance = crate::target::scaled_norm(&axes);
     // A hair of slack so that targets computed by FK at full stretch are not refused.
     let excess = distance - reach * (T::one() + c(1e-9)) - c(1e-12);
     let (tol_p, _) = settings.tolerances(target);
-    if excess > T::zero() && lightest * excess > tol_p {
+    if !distance.is_finite() || (excess > T::zero() && lightest * excess > tol_p) {
         return Err(IkError::Unreachable { distance: to_f64(distance), reach: to_f64(reach) });
     }
     Ok(())
+}
+
+/// Refuses a target whose squared tolerances overflow (a target beyond about 1e150 m in `f64` that
+/// [`check_reach`] let through: a chain without a reach bound; or huge weights). Convergence compares
+/// squared weighted errors with them, and an infinite one would accept any iterate.
+fn check_range<T: RealField + Copy, const N: usize>(
+    settings: &Settings,
+    chain: &Chain<T, N>,
+    target: &Target<T>,
+) -> Result<(), IkError<T, N>> {
+    let (tol_p, tol_r) = settings.tolerances(target);
+    if (tol_p * tol_p).is_finite() && (tol_r * tol_r).is_finite() {
+        return Ok(());
+    }
+    let d = target.position().coords - chain.base().translation.vector;
+    let heaviest = target.weights().iter().fold(T::zero(), |m, w| m.max(*w));
+    Err(IkError::OutOfRange {
+        distance: to_f64(crate::target::scaled_norm(d.as_slice())),
+        heaviest_weight: to_f64(heaviest),
+    })
 }
 
 /// An angle wrapped into `[-pi, pi]`, for every finite `x` (however large: the remainder of a float

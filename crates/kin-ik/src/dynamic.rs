@@ -141,6 +141,17 @@ pub enum DynIkError<T: Debug + Display> {
         /// The chain's reach bound, metres.
         reach: f64,
     },
+    /// As [`IkError::OutOfRange`].
+    #[error(
+        "target at {distance} m from the base, weights up to {heaviest_weight}, is beyond what the solver's \
+         arithmetic can judge: its squared tolerance overflows"
+    )]
+    OutOfRange {
+        /// Distance of the target position from the base frame's origin, metres.
+        distance: f64,
+        /// The target's largest weight.
+        heaviest_weight: f64,
+    },
     /// As [`IkError::NotConverged`]: `best` is the best configuration found.
     #[error(
         "not converged after {} iterations ({} restarts): position error {}, orientation error {}",
@@ -160,6 +171,7 @@ impl<T: RealField + Copy, const N: usize> From<IkError<T, N>> for DynIkError<T> 
             IkError::InvalidWeights => DynIkError::InvalidWeights,
             IkError::InvalidSettings(why) => DynIkError::InvalidSettings(why),
             IkError::Unreachable { distance, reach } => DynIkError::Unreachable { distance, reach },
+            IkError::OutOfRange { distance, heaviest_weight } => DynIkError::OutOfRange { distance, heaviest_weight },
             IkError::NotConverged { best } => DynIkError::NotConverged { best: DynSolution::from(&best) },
         }
     }

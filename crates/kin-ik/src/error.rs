@@ -11,6 +11,10 @@ use crate::Solution;
 ///   wrong; nothing was iterated.
 /// - `Unreachable`: the target position lies beyond [`Chain::reach_bound`](kin_core::Chain::reach_bound);
 ///   answered at once, without iterating.
+/// - `OutOfRange`: the target is so far from the base (beyond about 1e150 m in `f64` for a chain
+///   without a reach bound), or weighted so heavily, that the squared tolerance the solver compares
+///   errors with overflows `T`: no iterate's error could be judged. Answered at once; scale the
+///   problem (other units, smaller weights).
 /// - `NotConverged`: the iteration budget ran out (or every restart did); `best` is the best
 ///   configuration found, finite and within the limits (under the clamping policy), with its errors.
 ///   Retry from another seed, wrap the solver in [`Restarts`](crate::Restarts), or accept `best`.
@@ -39,6 +43,19 @@ pub enum IkError<T: Debug + Display, const N: usize> {
         distance: f64,
         /// The chain's reach bound, metres.
         reach: f64,
+    },
+    /// The target's distance from the base (or its weights) make the squared position or orientation
+    /// tolerance ([`Settings::tolerances`](crate::Settings::tolerances)) overflow `T`.
+    #[error(
+        "target at {distance} m from the base, weights up to {heaviest_weight}, is beyond what the solver's \
+         arithmetic can judge: its squared tolerance overflows"
+    )]
+    OutOfRange {
+        /// Distance of the target position from the base frame's origin, metres (infinite when even
+        /// that overflows).
+        distance: f64,
+        /// The target's largest weight.
+        heaviest_weight: f64,
     },
     /// The iteration budget ran out before the tolerances were met.
     #[error(

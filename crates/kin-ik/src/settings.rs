@@ -176,7 +176,7 @@ impl Settings {
         let w = target.weights();
         let heaviest = |rows: core::ops::Range<usize>| rows.fold(T::zero(), |m, i| m.max(w[i]));
         let eps = T::default_epsilon() * nalgebra::convert::<f64, T>(TOLERANCE_FLOOR_EPS);
-        let size = T::one() + target.position().coords.norm();
+        let size = T::one() + crate::target::scaled_norm(target.position().coords.as_slice());
         let p = nalgebra::convert::<f64, T>(self.position_tolerance).max(eps * size * heaviest(0..3));
         let r = nalgebra::convert::<f64, T>(self.orientation_tolerance).max(eps * heaviest(3..6));
         (p, r)

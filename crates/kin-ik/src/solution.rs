@@ -73,7 +73,8 @@ impl<T: RealField + Copy, const N: usize> Solution<T, N> {
 /// weight.
 pub(crate) fn physical_errors<T: RealField + Copy>(raw: &Vector6<T>, w: &Vector6<T>) -> (T, T) {
     let used = Vector6::from_fn(|i, _| if w[i] > T::zero() { raw[i] } else { T::zero() });
-    (used.fixed_rows::<3>(0).norm(), used.fixed_rows::<3>(3).norm())
+    let norm = |r: usize| crate::target::scaled_norm(used.fixed_rows::<3>(r).as_slice());
+    (norm(0), norm(3))
 }
 
 impl<T: RealField + Copy, const N: usize> PartialEq for Solution<T, N> {

@@ -106,6 +106,22 @@ impl<T: RealField + Copy> Target<T> {
     }
 }
 
+/// The Euclidean norm of `v`, its entries divided by the largest magnitude first so that no square
+/// overflows (or underflows): finite for every finite `v` whose norm is below `T`'s largest value,
+/// where a plain `norm()` overflows once an entry passes the square root of it (about 1e154 in
+/// `f64`). For the checks before a solve and the errors reported after one, not the iterations.
+pub(crate) fn scaled_norm<T: RealField + Copy>(v: &[T]) -> T {
+    let largest = v.iter().fold(T::zero(), |m, x| m.max(x.abs()));
+    if !(largest > T::zero() && largest.is_finite()) {
+        return largest;
+    }
+    let sum = v.iter().fold(T::zero(), |s, x| {
+        let y = *x / largest;
+        s + y * y
+    });
+    largest * sum.sqrt()
+}
+
 /// A target prepared for many error evaluations: its position, and its rotation as a matrix so that
 /// the rotation error needs no quaternion conversion of the tool pose.
 #[derive(Clone, Copy)]
@@ -194,6 +210,18 @@ fn rotation_error_quaternion<T: RealField + Copy>(target: &UnitQuaternion<T>, to
 mod tests {
     use super::*;
     use nalgebra::{Isometry3, Rotation3};
+
+    #[test]
+    fn the_scaled_norm_is_finite_to_the_largest_float() {
+        assert_eq!(scaled_norm::<f64>(&[3.0, 4.0, 0.0]), 5.0);
+        assert_eq!(scaled_norm::<f64>(&[0.0, -0.0]), 0.0);
+        assert_eq!(scaled_norm::<f64>(&[3e300, -4e300, 0.0]), 5e300);
+        assert_eq!(scaled_norm::<f64>(&[3e-310, 4e-310]), 5e-310);
+        assert_eq!(scaled_norm::<f64>(&[f64::MAX, 0.0]), f64::MAX);
+        assert_eq!(scaled_norm::<f64>(&[f64::MAX, f64::MAX]), f64::INFINITY);
+        assert!(scaled_norm::<f64>(&[1.0, f64::NAN]).is_nan() || scaled_norm::<f64>(&[f64::NAN, 1.0]).is_nan());
+        assert_eq!(scaled_norm::<f32>(&[3e30, 4e30]), 5e30);
+    }
 
     #[test]
     fn both_rotation_errors_agree_over_the_whole_range() {
