@@ -3,7 +3,10 @@
 //!
 //! `atan2(y, x)`: the ratio `a = min / max` of `|x|` and `|y|` lies in `[0, 1]`; with `c = k / 8` the
 //! nearest eighth, `atan a = atan c + atan r`, `r = (a - c) / (1 + a c)`, `|r| <= 1/16` (at most
-//! 1/16 + rounding: `k` is chosen by comparisons, not from a rounded quotient), and the odd
+//! 1/16 + rounding: `k` is chosen by comparisons, not from a rounded quotient). `r` is formed from
+//! `min` and `max` scaled by a power of two when `max` is near the largest float (where `max + c min`
+//! would overflow) or near the subnormals (where `min - c max` would lose bits), so every finite
+//! direction gets the same accuracy, from the smallest subnormal to `f64::MAX`. The odd
 //! Taylor series of `atan r` to `r^13` leaves a relative error below 1e-18. The octant and quadrant
 //! are restored with `pi / 2` and `pi` split into a rounded value and its remainder. The result is
 //! within a few units in the last place of the true angle (checked against the C library below);
@@ -63,6 +66,17 @@ pub(crate) fn library<T: RealField + Copy>(y: T, x: T) -> T {
 pub(crate) fn general<T: RealField + Copy>(y: T, x: T) -> T {
     let (ax, ay) = (x.abs(), y.abs());
     let (lo, hi) = if ay > ax { (ax, ay) } else { (ay, ax) };
+    // Near the largest float `lo` and `hi` are scaled down, so that `16 lo` and `hi + ck lo` cannot
+    // overflow; near the subnormals up, so that neither the comparisons nor `lo - ck hi` lose bits.
+    // A power of two: exact. A branch, not a select: taken for no direction a robot produces, it
+    // adds nothing to the critical path.
+    let (big, small, down, up) = rescaling::<T>();
+    let (lo, hi) = if hi > big || hi < small {
+        let s = if hi > big { down } else { up };
+        (lo * s, hi * s)
+    } else {
+        (lo, hi)
+    };
     // The nearest eighth k / 8 of a = lo / hi, by comparisons (no division on the critical path):
     // the number of odd sixteenths below a.
     let lo16 = lo * c(16.0);
@@ -89,34 +103,109 @@ pub(crate) fn general<T: RealField + Copy>(y: T, x: T) -> T {
     t.copysign(y)
 }
 
+/// `(big, small, down, up)` for [`general`]: above `big` (a 32nd of the largest float) `lo` and `hi`
+/// are multiplied by `down = 1/256`; below `small` (the smallest normal float over epsilon squared:
+/// `2^-918` in `f64`) by `up = 1 / epsilon^2` (`2^104`), which lifts even the smallest subnormal `hi` to
+/// `2^-970`, where `16 lo`, `(2j + 1) hi`, `lo - ck hi` and `hi + ck lo` keep all their bits. Powers
+/// of two, so the scaling is exact; constants once `T` is known.
+#[inline(always)]
+pub(crate) fn rescaling<T: RealField + Copy>() -> (T, T, T, T) {
+    let max = T::max_value().unwrap_or(T::one());
+    let eps2 = T::default_epsilon() * T::default_epsilon();
+    (max * c(1.0 / 32.0), c::<T>(4.0) / max / eps2, c(1.0 / 256.0), T::one() / eps2)
+}
+
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
 
-    /// Within `ulps` units in the last place of the C library's `atan2` (itself within one).
-    fn close(y: f64, x: f64, ulps: f64) -> bool {
-        let (ours, theirs) = (atan2(y, x), y.atan2(x));
-        (ours - theirs).abs() <= ulps * f64::EPSILON * theirs.abs().max(f64::MIN_POSITIVE)
+    /// Units in the last place between two finite floats of one sign (or zeros), by their bits.
+    pub(crate) fn ulps(a: f64, b: f64) -> u64 {
+        if a == b {
+            return 0;
+        }
+        if a.is_sign_negative() != b.is_sign_negative() {
+            return u64::MAX;
+        }
+        (a.abs().to_bits() as i64 - b.abs().to_bits() as i64).unsigned_abs()
+    }
+
+    /// Directions over the whole exponent range: random mantissas with exponents uniform from the
+    /// smallest subnormal to the largest float (mixed magnitudes), both near the largest float, both
+    /// subnormal, one subnormal and one normal, the diagonal at every scale, and the table's
+    /// boundaries k / 16 at every scale; all four sign combinations.
+    pub(crate) fn hard_directions(count: usize) -> Vec<(f64, f64)> {
+        let mut rng = kin_core::SplitMix64::new(0xA7A2);
+        // A positive finite float from uniform bits: every exponent, subnormals included, alike.
+        let mut bits = kin_core::SplitMix64::new(0xB175);
+        let mut any = move || f64::from_bits(bits.next_u64() % f64::INFINITY.to_bits()).max(5e-324);
+        let mut u = move || rng.next_f64();
+        let mut out = vec![
+            (1.7e308, 1.7e308),
+            (f64::MAX, f64::MAX),
+            (f64::MAX, 1.0),
+            (1.0, f64::MAX),
+            (f64::MAX, f64::MIN_POSITIVE),
+            (5e-324, 5e-324),
+            (5e-324, 1e-323),
+            (5e-324, 1.0),
+            (5e-324, f64::MAX),
+            (f64::MIN_POSITIVE, f64::MIN_POSITIVE),
+            (2.2e-308, 1.1e-308),
+        ];
+        for _ in 0..count {
+            out.push((any(), any()));
+            // Both near the largest float, both subnormal, one of each.
+            out.push((f64::MAX * (0.5 + 0.5 * u()), f64::MAX * (0.5 + 0.5 * u())));
+            out.push((f64::MIN_POSITIVE * u(), f64::MIN_POSITIVE * u()));
+            out.push((f64::MIN_POSITIVE * u(), any()));
+            // The diagonal and the table's boundaries, at a random scale.
+            let scale = any();
+            out.push((scale, scale * (1.0 + (u() - 0.5) * 1e-12)));
+            let k = (u() * 17.0).floor();
+            out.push((scale * (k / 16.0 + (u() - 0.5) * 1e-12), scale));
+        }
+        let mut signed = Vec::with_capacity(out.len() * 4);
+        for (y, x) in out {
+            if y > 0.0 && x > 0.0 {
+                signed.extend([(y, x), (-y, x), (y, -x), (-y, -x)]);
+            }
+        }
+        signed
+    }
+
+    /// At most 2 ulp from the C library's `atan2` (itself within one of the true angle), over the
+    /// whole exponent range; the largest difference seen is printed.
+    #[test]
+    fn within_two_ulps_of_the_c_library_over_the_exponent_range() {
+        let mut worst = (0, 0.0, 0.0);
+        for (y, x) in hard_directions(100_000) {
+            let (ours, theirs) = (atan2(y, x), y.atan2(x));
+            let d = ulps(ours, theirs);
+            assert!(d <= 2, "atan2({y:e}, {x:e}) = {ours:e}, the library's {theirs:e}: {d} ulp");
+            if d > worst.0 {
+                worst = (d, y, x);
+            }
+        }
+        println!("largest difference: {} ulp at atan2({:e}, {:e})", worst.0, worst.1, worst.2);
+        // The review's case, which gave 0.124 before `lo` and `hi` were scaled.
+        assert_eq!(atan2(1.7e308, 1.7e308), core::f64::consts::FRAC_PI_4);
     }
 
     #[test]
-    fn matches_the_c_library_to_a_few_ulps() {
-        let mut state = 0x9E37_79B9_7F4A_7C15u64;
-        let mut next = move || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
-        for _ in 0..200_000 {
-            let (y, x) = (next(), next());
-            let scale = 10f64.powf(next() * 30.0);
-            assert!(close(y * scale, x * scale, 3.0), "{y} {x} {scale}: {} vs {}", atan2(y, x), y.atan2(x));
-            // Near the axes, the diagonals and the table's boundaries.
-            assert!(close(y * 1e-9, x, 3.0) && close(y, x * 1e-9, 3.0), "{y} {x}");
-            assert!(close(x.abs() * (1.0 + y * 1e-9), x.abs(), 3.0));
-            let k = (next().abs() * 16.0).floor();
-            assert!(close(k / 16.0 + y * 1e-12, 1.0, 3.0) && close(-1.0, -k / 16.0 - y * 1e-12, 3.0));
+    fn f32_is_within_two_ulps_of_its_library_to_its_edges() {
+        let mut rng = kin_core::SplitMix64::new(5);
+        let ulps32 = |a: f32, b: f32| (i64::from(a.abs().to_bits()) - i64::from(b.abs().to_bits())).unsigned_abs();
+        for (y, x) in [(f32::MAX, f32::MAX), (1e-45, 1e-45), (1e-45, 3e-45), (f32::MAX, 1.0), (1e-40, 1e-39)] {
+            assert!(ulps32(atan2(y, x), y.atan2(x)) <= 2, "{y:e} {x:e}");
+        }
+        for _ in 0..100_000 {
+            let mut any = || f32::from_bits((rng.next_u64() % u64::from(f32::INFINITY.to_bits())) as u32);
+            let (y, x) = (any(), any());
+            if y > 0.0 && x > 0.0 {
+                let (ours, theirs) = (atan2(y, -x), y.atan2(-x));
+                assert!(ulps32(ours, theirs) <= 2, "atan2({y:e}, {:e}) = {ours:e}, the library's {theirs:e}", -x);
+            }
         }
     }
 
