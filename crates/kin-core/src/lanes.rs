@@ -348,8 +348,14 @@ pub(crate) enum Isa {
 impl Isa {
     pub const ALL: [Isa; 4] = [Isa::Avx512, Isa::Avx2, Isa::Sse42, Isa::Scalar];
 
-    /// The best instruction set this CPU has (detected at run time with `std`, else by `cpuid`).
+    /// The instruction set the batches run: [`Isa::detected`], or the scalar one when
+    /// [`crate::scalar_forced`] (the environment variable `KIN_SCALAR`) says so.
     pub fn best() -> Isa {
+        if crate::scalar_forced() { Isa::Scalar } else { Isa::detected() }
+    }
+
+    /// The best instruction set this CPU has (detected at run time with `std`, else by `cpuid`).
+    pub fn detected() -> Isa {
         let mut best = Isa::Scalar;
         for isa in Isa::ALL.into_iter().rev() {
             if isa.available() {
@@ -401,7 +407,7 @@ impl Isa {
 }
 
 #[cfg(test)]
-mod tests {
+pub(crate) mod tests {
     use super::*;
     use proptest::prelude::*;
 
@@ -437,13 +443,42 @@ mod tests {
         all
     }
 
-    /// Checks the lanes against the standard library's `sin_cos` (an independent implementation).
+    /// Units in the last place between two finite floats of one sign (or zeros), by their bits; the
+    /// largest value for NaN against a number or opposite signs.
+    pub(crate) fn ulps64(a: f64, b: f64) -> u64 {
+        if a == b || (a.is_nan() && b.is_nan()) {
+            return 0;
+        }
+        if a.is_nan() || b.is_nan() || a.is_sign_negative() != b.is_sign_negative() {
+            return u64::MAX;
+        }
+        (a.abs().to_bits() as i64 - b.abs().to_bits() as i64).unsigned_abs()
+    }
+
+    /// As [`ulps64`] for `f32`.
+    pub(crate) fn ulps32(a: f32, b: f32) -> u64 {
+        if a == b || (a.is_nan() && b.is_nan()) {
+            return 0;
+        }
+        if a.is_nan() || b.is_nan() || a.is_sign_negative() != b.is_sign_negative() {
+            return u64::MAX;
+        }
+        (i64::from(a.abs().to_bits()) - i64::from(b.abs().to_bits())).unsigned_abs()
+    }
+
+    /// The documented bound: within 2 ulp of the C library's `sin` and `cos` (Rust's `f64::sin` and
+    /// `f64::cos` call the platform's libm), on every instruction set this CPU has: the scalar lane,
+    /// SSE4.2, and the FMA paths of AVX2 and AVX-512.
+    const ULPS: u64 = 2;
+
+    /// Checks the lanes against the C library's `sin` and `cos` (an independent implementation),
+    /// in ulps.
     fn check_f64(x: [f64; 4]) {
         for (s, c) in lanes_sin_cos(&x) {
             for l in 0..4 {
-                let (rs, rc) = x[l].sin_cos();
-                assert!((s[l] - rs).abs() <= 4e-16, "sin({}) = {} vs {}", x[l], s[l], rs);
-                assert!((c[l] - rc).abs() <= 4e-16, "cos({}) = {} vs {}", x[l], c[l], rc);
+                let (rs, rc) = (x[l].sin(), x[l].cos());
+                assert!(ulps64(s[l], rs) <= ULPS, "sin({:e}) = {:e} vs {:e}", x[l], s[l], rs);
+                assert!(ulps64(c[l], rc) <= ULPS, "cos({:e}) = {:e} vs {:e}", x[l], c[l], rc);
             }
         }
     }
@@ -451,9 +486,9 @@ mod tests {
     fn check_f32(x: [f32; 8]) {
         for (s, c) in lanes_sin_cos(&x) {
             for l in 0..8 {
-                let (rs, rc) = x[l].sin_cos();
-                assert!((s[l] - rs).abs() <= 2.4e-7, "sin({}) = {} vs {}", x[l], s[l], rs);
-                assert!((c[l] - rc).abs() <= 2.4e-7, "cos({}) = {} vs {}", x[l], c[l], rc);
+                let (rs, rc) = (x[l].sin(), x[l].cos());
+                assert!(ulps32(s[l], rs) <= ULPS, "sin({:e}) = {:e} vs {:e}", x[l], s[l], rs);
+                assert!(ulps32(c[l], rc) <= ULPS, "cos({:e}) = {:e} vs {:e}", x[l], c[l], rc);
             }
         }
     }
@@ -487,21 +522,38 @@ mod tests {
         check_f32([3999.0, 4001.0, -1.0e6, 1.0e30, 0.1, 0.2, 0.3, 0.4]);
     }
 
-    /// 40001 evenly spaced arguments in [-10, 10], every quadrant and both ends of each.
+    /// 40001 evenly spaced arguments in [-10, 10], every quadrant and both ends of each; and the
+    /// doubles nearest the multiples of pi/2 up to the reduction limit, where the reduced argument
+    /// (and so sine or cosine) is smallest and the reduction's error weighs most. The largest
+    /// difference from the library is printed.
     #[test]
-    fn a_dense_sweep_matches_std() {
-        let x64: Vec<f64> = (-20_000..=20_000).map(|k| f64::from(k) * 5e-4).collect();
+    fn a_dense_sweep_is_within_two_ulps_of_the_library() {
+        let mut x64: Vec<f64> = (-20_000..=20_000).map(|k| f64::from(k) * 5e-4).collect();
+        let mut k = 1.0;
+        while k * core::f64::consts::FRAC_PI_2 < 1e5 {
+            let b = k * core::f64::consts::FRAC_PI_2;
+            x64.extend([b, b.next_up(), b.next_down(), -b]);
+            k = (k * 1.37).ceil();
+        }
+        let mut worst = 0;
         for (s, c) in lanes_sin_cos(&x64) {
             for ((x, s), c) in x64.iter().zip(&s).zip(&c) {
-                assert!((s - x.sin()).abs() <= 4e-16 && (c - x.cos()).abs() <= 4e-16, "{x}");
+                let d = ulps64(*s, x.sin()).max(ulps64(*c, x.cos()));
+                assert!(d <= ULPS, "{x:e}: sin {s:e} vs {:e}, cos {c:e} vs {:e}", x.sin(), x.cos());
+                worst = worst.max(d);
             }
         }
-        let x32: Vec<f32> = x64.iter().map(|&x| x as f32).collect();
+        println!("f64: largest difference {worst} ulp");
+        let x32: Vec<f32> = x64.iter().map(|&x| x as f32).filter(|x| x.abs() <= 4000.0).collect();
+        let mut worst = 0;
         for (s, c) in lanes_sin_cos(&x32) {
             for ((x, s), c) in x32.iter().zip(&s).zip(&c) {
-                assert!((s - x.sin()).abs() <= 2.4e-7 && (c - x.cos()).abs() <= 2.4e-7, "{x}");
+                let d = ulps32(*s, x.sin()).max(ulps32(*c, x.cos()));
+                assert!(d <= ULPS, "{x:e}: sin {s:e} vs {:e}, cos {c:e} vs {:e}", x.sin(), x.cos());
+                worst = worst.max(d);
             }
         }
+        println!("f32: largest difference {worst} ulp");
     }
 
     proptest! {

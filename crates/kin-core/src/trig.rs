@@ -9,10 +9,12 @@ use crate::lanes::{self, LaneFloat};
 ///
 /// For `f64` and `f32`: the batch lanes' polynomials (fdlibm's and Cephes' minimax approximations
 /// after a three-part reduction by `pi/2`) on one lane of plain scalar code, within 2 ulp of the C
-/// library's `sin_cos`, which also saves and restores the rounding mode on every call (forward
-/// kinematics in f64 is 1.4-1.8x faster with this one; docs/benchmarks.md). Arguments beyond 1e5 in
-/// magnitude and non-finite ones go to the library (NaN and infinities give NaN). Other types (dual
-/// numbers) use their own `sin_cos`.
+/// library's `sin` and `cos` (tested in ulps on every instruction set's lanes, the FMA ones
+/// included). Rust's `f64::sin_cos` is two library calls, `(self.sin(), self.cos())` (see its source
+/// in the standard library), where this shares the reduction between both (forward kinematics in
+/// f64 is 1.4-1.8x faster with this one; docs/benchmarks.md). Arguments beyond 1e5 in magnitude
+/// (4e3 for `f32`) and non-finite ones go to the library (NaN and infinities give NaN). Other types
+/// (dual numbers) use their own `sin_cos`.
 ///
 /// ```
 /// let (s, c) = kin_core::sin_cos(0.5f64);
@@ -36,18 +38,17 @@ pub fn sin_cos<T: RealField + Copy>(v: T) -> (T, T) {
 mod tests {
     use super::*;
 
-    /// The lanes' for f64 and f32 (their polynomials are checked densely in `lanes.rs`), the type's
-    /// own otherwise.
+    /// The lanes' for f64 and f32 (their polynomials are checked densely, in ulps, in `lanes.rs`),
+    /// within 2 ulp of the library's on both sides of the reduction limit, the type's own otherwise.
     #[test]
     fn follows_the_library() {
-        for x in [0.3f64, -2.0, 7.0, 99_999.0, 100_001.0, -3.0e7, 0.0, f64::NAN, f64::INFINITY] {
-            let ((s, c), (rs, rc)) = (sin_cos(x), x.sin_cos());
-            assert!((s - rs).abs() <= 4e-16 || (s.is_nan() && rs.is_nan()), "sin({x})");
-            assert!((c - rc).abs() <= 4e-16 || (c.is_nan() && rc.is_nan()), "cos({x})");
+        use crate::lanes::tests::{ulps32, ulps64};
+        for x in [0.3f64, -2.0, 7.0, 99_999.0, 100_001.0, -3.0e7, 0.0, -0.0, 1e-300, f64::NAN, f64::INFINITY] {
+            let (s, c) = sin_cos(x);
+            assert!(ulps64(s, x.sin()) <= 2 && ulps64(c, x.cos()) <= 2, "sin_cos({x:e}) = ({s:e}, {c:e})");
             let x = x as f32;
-            let ((s, c), (rs, rc)) = (sin_cos(x), x.sin_cos());
-            assert!((s - rs).abs() <= 2.4e-7 || (s.is_nan() && rs.is_nan()), "sin({x})");
-            assert!((c - rc).abs() <= 2.4e-7 || (c.is_nan() && rc.is_nan()), "cos({x})");
+            let (s, c) = sin_cos(x);
+            assert!(ulps32(s, x.sin()) <= 2 && ulps32(c, x.cos()) <= 2, "sin_cos({x:e}) = ({s:e}, {c:e})");
         }
         let d = num_dual::Dual64::new(0.4, 1.0);
         let (s, c) = sin_cos(d);
