@@ -356,8 +356,9 @@ fn dispatch<K: Kernel>(k: K) {
 /// Which compiled version of the lane code [`Chain::fk_batch`] and [`Chain::jacobian_batch`] run on
 /// this CPU for `f32` and `f64`: `"avx512"` (x86-64-v4: 8 `f64` or 16 `f32` configurations per
 /// instruction, with FMA), `"avx2"` (x86-64-v3: 4 or 8, with FMA), `"sse4.2"` (x86-64-v2: 2 or 4) or
-/// `"scalar"` (one configuration at a time: other targets, and x86 CPUs without SSE4.2). Detected
-/// from the CPU's features at run time (by `std`, or by `cpuid` without `std`).
+/// `"scalar"` (one configuration at a time: other targets, x86 CPUs without SSE4.2, and any CPU
+/// when the environment variable `KIN_SCALAR` forces it: [`scalar_forced`](crate::scalar_forced)).
+/// Detected from the CPU's features at run time (by `std`, or by `cpuid` without `std`).
 ///
 /// ```
 /// let isa = kin_core::batch_instruction_set();

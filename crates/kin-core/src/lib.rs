@@ -15,6 +15,7 @@ mod lanes;
 mod random;
 #[cfg(feature = "serde")]
 pub mod robot_file;
+mod scalar_switch;
 #[cfg(feature = "proptest-support")]
 pub mod strategies;
 mod trig;
@@ -26,6 +27,7 @@ pub use dyn_chain::{DynChain, MAX_DOF};
 pub use error::KinError;
 pub use joint::{Dh, Joint, JointKind, Limits};
 pub use random::SplitMix64;
+pub use scalar_switch::{SCALAR_ENV, scalar_forced};
 pub use trig::sin_cos;
 
 /// The nalgebra version kin-core is built on, re-exported so users name the same types.
