@@ -16,7 +16,8 @@
 //! solver takes the problem instead.
 //!
 //! The instruction set is detected at run time (pulp's `V3`: AVX2 and FMA, x86-64-v3); other CPUs,
-//! other targets and other scalar types use the scalar solver. The solver's data reach the lanes by
+//! other targets and other scalar types use the scalar solver, and so does every problem when the
+//! environment variable `KIN_SCALAR` is set ([`kin_core::scalar_forced`]). The solver's data reach the lanes by
 //! `Any` downcasts (no unsafe code): they succeed exactly when `T` is `f64`. No closure in the lane
 //! code calls an intrinsic: one that LLVM declined to inline would be compiled without AVX2, its
 //! intrinsics then function calls.
@@ -47,8 +48,13 @@ fn on_lanes<T: RealField + Copy>(pr: &Position3<T>) -> bool {
         && pr.ax.iter().all(|a| !a.prismatic)
 }
 
-/// The CPU's AVX2 (none in the tests that compare with the scalar solver).
+/// The CPU's AVX2: none when `KIN_SCALAR` forces the scalar solver ([`kin_core::scalar_forced`]),
+/// which then takes every problem, as on a CPU without AVX2 or another target; and none in the
+/// tests that compare with the scalar solver.
 fn avx2() -> Option<V3> {
+    if kin_core::scalar_forced() {
+        return None;
+    }
     #[cfg(test)]
     if tests::SCALAR.with(|s| s.get()) {
         return None;
@@ -357,6 +363,16 @@ impl X {
         let swap = self.gt(ay, ax);
         let (lo, hi) = (self.sel(swap, ax, ay), self.sel(swap, ay, ax));
         *bad = self.or(*bad, self.not(self.and(self.gt(lo, self.k(0.0)), self.finite(hi))));
+        // As `general`: one power of two near the largest float and near the subnormals, behind a
+        // branch that no direction a robot produces takes.
+        let (big, small, down, up) = crate::arctan::rescaling::<f64>();
+        let (above, below) = (self.gt(hi, self.k(big)), self.lt(hi, self.k(small)));
+        let (lo, hi) = if self.any(self.or(above, below)) {
+            let s = self.sel(above, self.k(down), self.sel(below, self.k(up), self.k(1.0)));
+            (self.mul(lo, s), self.mul(hi, s))
+        } else {
+            (lo, hi)
+        };
         let lo16 = self.mul(lo, self.k(16.0));
         let (mut ck, mut ek) = (self.k(0.0), self.k(0.0));
         for j in 0..8 {
@@ -854,6 +870,31 @@ pub(crate) mod tests {
         pub static USED: Cell<usize> = const { Cell::new(0) };
     }
 
+    /// The CPU's AVX2 for a test of the lanes themselves, or `None` after printing why `test` is
+    /// skipped (a CPU without AVX2 and FMA).
+    pub(super) fn direct_lanes(test: &str) -> Option<super::V3> {
+        let simd = super::V3::try_new();
+        if simd.is_none() {
+            println!("{test}: skipped, this CPU has no AVX2 and FMA (x86-64-v3)");
+        }
+        simd
+    }
+
+    /// Whether the solver's entry points use the lanes here; if not, prints why `test` is skipped (a
+    /// CPU without AVX2 and FMA, or `KIN_SCALAR` forcing the scalar solver), once per test.
+    pub(super) fn dispatching_lanes(test: &str, printed: &std::sync::Once) -> bool {
+        let on = super::avx2().is_some();
+        if !on {
+            let why = if kin_core::scalar_forced() {
+                "KIN_SCALAR forces the scalar solver"
+            } else {
+                "this CPU has no AVX2 and FMA"
+            };
+            printed.call_once(|| println!("{test}: skipped, {why}"));
+        }
+        on
+    }
+
     /// The scalar solver's answer.
     fn scalar<const N: usize>(
         s: &Analytic<f64, N>,
@@ -908,7 +949,10 @@ pub(crate) mod tests {
         /// reversed chain) and the excavator's tip positions.
         #[test]
         fn lanes_agree_with_the_scalar_solver(q in config(), seed in config(), moved in proptest::array::uniform6(-1e-3..1e-3f64)) {
-            prop_assume!(super::V3::try_new().is_some());
+            static SKIPPED: std::sync::Once = std::sync::Once::new();
+            if !dispatching_lanes("lanes_agree_with_the_scalar_solver", &SKIPPED) {
+                return Ok(());
+            }
             let (q, seed) = (SVector::from(q), SVector::from(seed));
             for arm in [kin_robots::ur5::<f64>(), kin_robots::puma560::<f64>()] {
                 agree(&arm, &q, &q)?;
@@ -941,28 +985,22 @@ pub(crate) mod tests {
         }
     }
 
-    /// The lanes' arctangent is the scalar one's (within 3 ulp of the C library's, on random and
-    /// boundary directions), and flags the special directions instead of answering them.
+    /// The lanes' arctangent is the scalar one's, bit for bit, and so within 2 ulp of the C
+    /// library's over the whole exponent range (random and boundary directions, subnormal, near the
+    /// largest float and mixed, as `arctan`'s test); and it flags the special directions instead of
+    /// answering them.
     #[test]
     fn the_lanes_arctangent_follows_the_library() {
-        let Some(simd) = super::V3::try_new() else { return };
+        let Some(simd) = direct_lanes("the_lanes_arctangent_follows_the_library") else { return };
         struct Job(super::V3);
         impl pulp::NullaryFnOnce for Job {
             type Output = ();
             #[inline(always)]
             fn call(self) {
                 let x = super::X(self.0);
-                let mut rng = kin_core::SplitMix64::new(3);
-                for k in 0..50_000 {
-                    let mut next = || rng.next_f64() * 2.0 - 1.0;
-                    let scale = 10f64.powf(next() * 20.0);
-                    // Random directions, and ratios on the table's boundaries (k / 16).
-                    let (y, xx) = if k % 2 == 0 {
-                        (next() * scale, next() * scale)
-                    } else {
-                        ((k % 17) as f64 / 16.0 + next() * 1e-12, 1.0)
-                    };
-                    let (ys, xs) = ([y, -y, y, -y], [xx, xx, -xx, -xx]);
+                let mut worst = 0;
+                for chunk in crate::arctan::tests::hard_directions(25_000).chunks_exact(4) {
+                    let (ys, xs): (Vec<f64>, Vec<f64>) = chunk.iter().copied().unzip();
                     let mut bad = x.mask([false; 4]);
                     let t = super::lanes(x.atan2(
                         super::f64x4(ys[0], ys[1], ys[2], ys[3]),
@@ -970,20 +1008,14 @@ pub(crate) mod tests {
                         &mut bad,
                     ));
                     for l in 0..4 {
-                        let want = ys[l].atan2(xs[l]);
-                        if super::bits(bad)[l] {
-                            assert!(crate::arctan::special(ys[l], xs[l]));
-                            continue;
-                        }
-                        assert!(
-                            (t[l] - want).abs() <= 3.0 * f64::EPSILON * want.abs(),
-                            "{} {}: {} vs {want}",
-                            ys[l],
-                            xs[l],
-                            t[l]
-                        );
+                        assert!(!super::bits(bad)[l], "{} {}", ys[l], xs[l]);
+                        assert_eq!(t[l].to_bits(), crate::arctan::atan2(ys[l], xs[l]).to_bits(), "{} {}", ys[l], xs[l]);
+                        let d = crate::arctan::tests::ulps(t[l], ys[l].atan2(xs[l]));
+                        assert!(d <= 2, "atan2({:e}, {:e}) = {:e}: {d} ulp", ys[l], xs[l], t[l]);
+                        worst = worst.max(d);
                     }
                 }
+                println!("largest difference from the library: {worst} ulp");
                 let mut bad = x.mask([false; 4]);
                 let _ = x.atan2(
                     super::f64x4(0.0, 1.0, f64::NAN, 1.0),
@@ -1016,7 +1048,7 @@ pub(crate) mod tests {
     /// rare ones: a continuum at a singular configuration and the like).
     #[test]
     fn the_lanes_take_the_poses() {
-        if super::V3::try_new().is_none() {
+        if !dispatching_lanes("the_lanes_take_the_poses", &std::sync::Once::new()) {
             return;
         }
         let mut rng = kin_core::SplitMix64::new(7);
