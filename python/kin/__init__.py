@@ -14,7 +14,9 @@ rows (vx, vy, vz, wx, wy, wz) in the world (base) frame, one column per joint.
 True
 
 Errors are ``kin.KinError`` (a ``ValueError``) or one of its subclasses ``UrdfError``,
-``RobotFileError`` and ``IkInputError``; the message names what is wrong and the shape expected.
+``RobotFileError`` and ``IkInputError``; the message names what is wrong and the shape expected. A
+missing file raises ``UrdfNotFoundError`` or ``RobotFileNotFoundError``, each both a
+``FileNotFoundError`` and the loader's error.
 """
 
 from . import robots
@@ -25,7 +27,9 @@ from ._kin import (
     KinError,
     Robot,
     RobotFileError,
+    RobotFileNotFoundError,
     UrdfError,
+    UrdfNotFoundError,
     __version__,
 )
 
@@ -37,6 +41,8 @@ __all__ = [
     "KinError",
     "Robot",
     "RobotFileError",
+    "RobotFileNotFoundError",
     "UrdfError",
+    "UrdfNotFoundError",
     "robots",
 ]

@@ -1,4 +1,5 @@
-"""kin: robot-arm kinematics from numpy, over kin's Rust core (type stubs and the API's reference).
+"""kin: robot-arm kinematics from numpy, over kin's Rust core (type stubs; the reference is in
+``kin/_kin.pyi``, whose names this package re-exports).
 
 Conventions: radians and metres; 4x4 homogeneous transforms, row-major; Jacobian rows
 (vx, vy, vz, wx, wy, wz) in the world (base) frame, one column per joint. Every array argument
@@ -6,249 +7,30 @@ accepts any float array-like (lists, tuples, float32 or integer arrays, non-cont
 every array returned is a new float64 array the caller owns.
 """
 
-import os
-from typing import Optional, Sequence, Tuple, Union, final
-
-import numpy as np
-import numpy.typing as npt
-
 from . import robots as robots
+from ._kin import (
+    MAX_DOF as MAX_DOF,
+    IkInputError as IkInputError,
+    IkResult as IkResult,
+    KinError as KinError,
+    Robot as Robot,
+    RobotFileError as RobotFileError,
+    RobotFileNotFoundError as RobotFileNotFoundError,
+    UrdfError as UrdfError,
+    UrdfNotFoundError as UrdfNotFoundError,
+    __version__ as __version__,
+)
 
-__all__ = ["__version__", "MAX_DOF", "IkInputError", "IkResult", "KinError", "Robot", "RobotFileError", "UrdfError", "robots"]
-
-#: The most joints a robot can have (12).
-MAX_DOF: int
-#: The package's version (the kin crates' version).
-__version__: str
-
-_Array = npt.ArrayLike
-_F64 = npt.NDArray[np.float64]
-_Path = Union[str, "os.PathLike[str]"]
-
-class KinError(ValueError):
-    """Bad input to kin: a wrong shape, dtype or length, a NaN or infinite value, an invalid chain.
-
-    The message names the argument and the shape expected, e.g.
-    ``q: expected shape (7,) or (m, 7), got (6,)``.
-    """
-
-class UrdfError(KinError):
-    """A URDF could not be read, parsed or converted to a modified-DH chain (names the file)."""
-
-class RobotFileError(KinError):
-    """A robot file (TOML or JSON) could not be read or is invalid (names the file)."""
-
-class IkInputError(KinError):
-    """Bad input to ``ik``/``ik_batch``: target, ``q0``, solver name, tolerances, ``threads``.
-
-    Not converging is never an exception: it is ``success == False``.
-    """
-
-@final
-class IkResult:
-    """The outcome of ``Robot.ik``. Truthy when it succeeded."""
-
-    @property
-    def q(self) -> _F64:
-        """The configuration reached, shape ``(dof,)``: the solution, or the best found."""
-    @property
-    def pose(self) -> _F64:
-        """The tool pose at ``q``, shape ``(4, 4)``."""
-    @property
-    def success(self) -> bool:
-        """Whether the position and orientation errors are within their tolerances."""
-    @property
-    def position_error(self) -> float:
-        """Distance from the tool position at ``q`` to the target, metres."""
-    @property
-    def orientation_error(self) -> float:
-        """Rotation angle from the tool orientation at ``q`` to the target's, radians (0 for a position target)."""
-    @property
-    def iterations(self) -> int:
-        """Iterations of all attempts together (0 when the target is beyond the robot's reach)."""
-    @property
-    def restarts(self) -> int:
-        """Restarts used (0: the first attempt, from ``q0``, decided)."""
-    def __bool__(self) -> bool: ...
-
-@final
-class Robot:
-    """A serial robot arm: a modified (Craig) DH chain of 1 to 12 joints with names, limits, base and tool.
-
-    Immutable: every method is a pure function of the robot and its arguments, so one robot serves
-    many threads. ``repr(robot)`` shows the DH table. Robots compare equal when their chains, names
-    and joint names are equal, and pickle exactly (through ``to_json``).
-
-    Link i's transform is ``A_i = RotX(alpha_{i-1}) TransX(a_{i-1}) RotZ(theta_i) TransZ(d_i)``;
-    a revolute joint adds ``q_i`` to ``theta_i``, a prismatic joint adds it to ``d_i``. The tool
-    pose is ``base A_1 ... A_n tool``.
-    """
-
-    # -- construction ------------------------------------------------------------------------
-    @staticmethod
-    def builtin(name: str) -> "Robot":
-        """A built-in robot: ``"excavator"``, ``"panda"``, ``"ur5"``, ``"puma560"`` or ``"stanford"``.
-
-        Raises ``KinError`` for another name. See also the functions of ``kin.robots``.
-        """
-    @staticmethod
-    def from_urdf(path: _Path, base: Optional[str] = None, tip: Optional[str] = None) -> "Robot":
-        """The robot of a URDF file, converted exactly to modified DH, from link ``base`` to link ``tip``.
-
-        With neither given, a URDF that is one serial chain gives its root to its only leaf (as the
-        ``kin`` command line). Joints keep the URDF's names, zeros and signs; fixed joints on the path
-        fold into the DH rows and the tool. Raises ``UrdfError`` naming the file (unreadable, invalid,
-        unknown links, a branching robot with no links named: the message lists roots and leaves).
-        """
-    @staticmethod
-    def from_urdf_string(xml: str, base: Optional[str] = None, tip: Optional[str] = None) -> "Robot":
-        """As ``from_urdf``, from the URDF document's text."""
-    @staticmethod
-    def from_file(path: _Path) -> "Robot":
-        """The robot of a kin robot file: JSON for a ``.json`` name, TOML otherwise. Raises ``RobotFileError``."""
-    @staticmethod
-    def from_toml_string(text: str) -> "Robot":
-        """The robot of a robot file's TOML text (as ``to_toml`` writes). Raises ``RobotFileError``."""
-    @staticmethod
-    def from_json_string(text: str) -> "Robot":
-        """The robot of a robot file's JSON text (as ``to_json`` writes). Raises ``RobotFileError``."""
-    @staticmethod
-    def from_dh(
-        rows: _Array,
-        kinds: Union[str, Sequence[str], None] = None,
-        limits: Optional[_Array] = None,
-        base: Optional[_Array] = None,
-        tool: Optional[_Array] = None,
-        name: str = "robot",
-        joint_names: Optional[Sequence[str]] = None,
-    ) -> "Robot":
-        """A robot from modified-DH rows in code.
-
-        ``rows``: shape ``(n, 4)``, one row ``(a_{i-1}, alpha_{i-1}, d_i, theta_i)`` per joint (for
-        a prismatic joint ``d_i`` is the offset its ``q`` adds to). ``kinds``: a string such as
-        ``"RRPRRR"`` or a sequence of ``"R"``/``"P"``/``"revolute"``/``"prismatic"``; all revolute
-        when omitted. ``limits``: shape ``(n, 2)`` of ``(lower, upper)``; a row ``(-inf, inf)`` is a
-        continuous joint; all continuous when omitted. ``base``/``tool``: 4x4 rigid transforms.
-        ``joint_names`` default to ``joint1`` ... ``jointN``. Raises ``KinError`` naming the joint or
-        argument (non-finite parameters, inverted or half-infinite limits, not a rotation, 0 or more
-        than 12 joints).
-        """
-
-    # -- properties --------------------------------------------------------------------------
-    @property
-    def name(self) -> str:
-        """The robot's name."""
-    @property
-    def dof(self) -> int:
-        """The number of joints."""
-    @property
-    def joint_names(self) -> list[str]:
-        """One name per joint, in chain order."""
-    @property
-    def kinds(self) -> str:
-        """The joint kinds, ``R`` (revolute) or ``P`` (prismatic), e.g. ``"RRPRRR"``."""
-    @property
-    def limits(self) -> _F64:
-        """Shape ``(dof, 2)``: ``(lower, upper)`` per joint; ``(-inf, inf)`` for a continuous joint."""
-    @property
-    def dh(self) -> _F64:
-        """Shape ``(dof, 4)``: the DH rows ``(a_{i-1}, alpha_{i-1}, d_i, theta_i)``."""
-    @property
-    def base(self) -> _F64:
-        """Shape ``(4, 4)``: frame {0} in the world."""
-    @property
-    def tool(self) -> _F64:
-        """Shape ``(4, 4)``: the tool in the last link's frame."""
-    def limit_centres(self) -> _F64:
-        """Shape ``(dof,)``: the middle of each joint's range (0 for a continuous joint); IK's default ``q0``."""
-    def within_limits(self, q: _Array) -> bool:
-        """Whether ``q`` (shape ``(dof,)``) is within every joint's limits."""
-
-    # -- kinematics --------------------------------------------------------------------------
-    def fk(self, q: _Array) -> _F64:
-        """The tool pose in the world.
-
-        ``q`` of shape ``(dof,)`` gives ``(4, 4)``; ``(m, dof)`` gives ``(m, 4, 4)``. Raises
-        ``KinError`` for another shape, a non-numeric dtype, or a NaN or infinite value.
-        """
-    def link_frames(self, q: _Array) -> _F64:
-        """Every link frame {1} ... {dof} in the world, the tool not applied.
-
-        ``(dof,)`` gives ``(dof, 4, 4)``; ``(m, dof)`` gives ``(m, dof, 4, 4)``. The last frame
-        times ``tool`` is ``fk(q)``.
-        """
-    def jacobian(self, q: _Array) -> _F64:
-        """The geometric Jacobian of the tool origin in the world frame.
-
-        Rows ``(vx, vy, vz, wx, wy, wz)``, one column per joint: ``[v; w] = J @ qdot``.
-        ``(dof,)`` gives ``(6, dof)``; ``(m, dof)`` gives ``(m, 6, dof)``.
-        """
-
-    # -- inverse kinematics ------------------------------------------------------------------
-    def ik(
-        self,
-        target: _Array,
-        q0: Optional[_Array] = None,
-        solver: str = "dls",
-        restarts: int = 100,
-        position_tolerance: float = 1e-6,
-        orientation_tolerance: float = 1e-6,
-        max_iterations: int = 100,
-        seed: int = 0,
-    ) -> IkResult:
-        """Solves for a tool pose ``(4, 4)`` or a tool position ``(3,)`` (orientation free).
-
-        ``q0``: the first attempt's start, shape ``(dof,)``; ``limit_centres()`` when omitted.
-        ``solver``: ``"dls"`` (damped least squares, adaptive damping), ``"pinv"`` (pseudo-inverse)
-        or ``"transpose"`` (Jacobian transpose; needs far more than 100 iterations). ``restarts``:
-        further attempts, the first from the middle of the joint ranges (unless ``q0`` is there),
-        the others from random configurations within the limits, drawn from a generator started at
-        ``seed`` (so a call is deterministic). ``max_iterations`` is per attempt. The
-        answer is within the joint limits.
-
-        Not converging, and a target beyond the robot's reach, give ``success == False`` with the
-        best configuration found (``q0`` for an unreachable one). Raises ``IkInputError`` for a
-        wrong shape, a non-finite value, a pose whose rotation block is not a rotation (to 1e-6) or
-        whose last row is not ``(0, 0, 0, 1)``, an unknown solver, or invalid tolerances.
-        """
-    def ik_batch(
-        self,
-        targets: _Array,
-        q0: Optional[_Array] = None,
-        solver: str = "dls",
-        restarts: int = 100,
-        position_tolerance: float = 1e-6,
-        orientation_tolerance: float = 1e-6,
-        max_iterations: int = 100,
-        seed: int = 0,
-        threads: Optional[int] = None,
-    ) -> Tuple[_F64, npt.NDArray[np.bool_]]:
-        """``ik`` for many targets: ``(m, 4, 4)`` poses or ``(m, 3)`` positions.
-
-        ``q0``: ``None`` (every target from ``limit_centres()``), ``(dof,)`` (one start for all) or
-        ``(m, dof)``. Returns ``(q, success)`` of shapes ``(m, dof)`` and ``(m,)``; row i equals
-        ``ik(targets[i], q0[i], ...)`` exactly. Releases the GIL and runs on a pool of ``threads``
-        threads (``None``: one per core; ``1``: serially in the calling thread) that lives for this
-        call only, so forked processes are safe. Results do not depend on ``threads``. Every target
-        is checked before any is solved; errors name the target's index.
-        """
-
-    def ik_all(self, target: _Array, q0: Optional[_Array] = None) -> _F64:
-        """Every closed-form solution, ``(k, dof)``, for a pose ``(4, 4)`` or, for robots whose
-        position solves alone (the excavator), a position ``(3,)``; each within the limits.
-
-        ``q0`` (default ``limit_centres()``) gives the values of the joints the closed form keeps fixed
-        (a 7-joint arm's locked joint), and every revolute joint is moved by whole turns to its
-        equivalent nearest ``q0``. An unreachable target gives ``k == 0``. Raises ``IkInputError`` for
-        bad input and for a robot with no closed form (e.g. random twists).
-        """
-
-    # -- export ------------------------------------------------------------------------------
-    def to_urdf(self) -> str:
-        """The robot as a URDF document (one link per DH frame; joints named as here)."""
-    def to_toml(self) -> str:
-        """The robot as a kin robot file (TOML)."""
-    def to_json(self) -> str:
-        """The robot as a kin robot file (JSON); ``from_json_string`` reads it back exactly."""
-    def __eq__(self, value: object, /) -> bool: ...
-    def __reduce__(self) -> Tuple[object, Tuple[str]]: ...
+__all__ = [
+    "__version__",
+    "MAX_DOF",
+    "IkInputError",
+    "IkResult",
+    "KinError",
+    "Robot",
+    "RobotFileError",
+    "RobotFileNotFoundError",
+    "UrdfError",
+    "UrdfNotFoundError",
+    "robots",
+]

@@ -94,10 +94,10 @@ def test_bad_ik_arguments(kwargs, message):
 
 
 def test_bad_ik_argument_types():
-    with pytest.raises(OverflowError):
-        PANDA.ik(POSE, restarts=-1)
     with pytest.raises(TypeError):
         PANDA.ik(POSE, solver=3)
+    with pytest.raises(TypeError):
+        PANDA.ik(POSE, restarts=1.5)
 
 
 @pytest.mark.parametrize(
@@ -108,7 +108,7 @@ def test_bad_ik_argument_types():
         (np.stack([POSE, POSE * 2]), {}, r"targets\[1\]: the last row"),
         (np.stack([POSE, POSE]), {"q0": np.zeros((3, 7))}, r"q0: expected shape \(7,\) or \(2, 7\), got \(3, 7\)"),
         (np.stack([POSE, POSE]), {"q0": [math.inf] * 7}, "q0: entry"),
-        (np.stack([POSE, POSE]), {"threads": 0}, "threads: expected at least 1"),
+        (np.stack([POSE, POSE]), {"threads": 0}, "threads: expected an integer of at least 1, got 0"),
         (np.stack([POSE, POSE]), {"solver": "x"}, "unknown solver"),
         ([[0.1, 0.2, math.nan]], {}, r"targets\[0\]: entry \[2\] = NaN"),
     ],

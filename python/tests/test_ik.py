@@ -119,8 +119,8 @@ def test_restart_seed_is_deterministic():
     panda = kin.robots.panda()
     target = panda.fk([0.5, 0.5, 0.5, -1.5, 0.5, 1.5, 0.5])
     start = [-2.5, -1.5, 2.5, -0.2, 2.5, 0.1, -2.5]
-    a = panda.ik(target, q0=start, seed=7)
-    b = panda.ik(target, q0=start, seed=7)
+    a = panda.ik(target, q0=start, random_seed=7)
+    b = panda.ik(target, q0=start, random_seed=7)
     np.testing.assert_array_equal(a.q, b.q)
     assert a.iterations == b.iterations
 

@@ -4,9 +4,11 @@ use kin::LoadError;
 use kin::core::KinError as CoreError;
 use kin::core::robot_file::RobotFileError as FileError;
 use kin::urdf::UrdfError as UrdfParseError;
-use pyo3::PyErr;
 use pyo3::create_exception;
-use pyo3::exceptions::PyValueError;
+use pyo3::exceptions::{PyFileNotFoundError, PyValueError};
+use pyo3::prelude::*;
+use pyo3::sync::PyOnceLock;
+use pyo3::types::{PyDict, PyType};
 
 create_exception!(
     kin,
@@ -34,6 +36,65 @@ create_exception!(
     "Bad input to an IK call: the target, the initial guess, the solver's name or its settings. Not \
      converging is not an error: it is `success == False`."
 );
+
+/// `kin.UrdfNotFoundError` and `kin.RobotFileNotFoundError`: a `FileNotFoundError` that is also the
+/// loader's `KinError` subclass (so both `except FileNotFoundError` and `except kin.UrdfError`
+/// catch a missing file). Made with `type(...)`: PyO3's exceptions have one base.
+static URDF_NOT_FOUND: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+static ROBOT_FILE_NOT_FOUND: PyOnceLock<Py<PyType>> = PyOnceLock::new();
+
+/// Which loader read a file.
+#[derive(Debug, Clone, Copy)]
+pub enum FileKind {
+    Urdf,
+    RobotFile,
+}
+
+/// The missing-file class of `kind`, made on first use.
+pub fn not_found_class(py: Python<'_>, kind: FileKind) -> PyResult<&Bound<'_, PyType>> {
+    let (cell, name, base, doc) = match kind {
+        FileKind::Urdf => (
+            &URDF_NOT_FOUND,
+            "UrdfNotFoundError",
+            py.get_type::<UrdfError>(),
+            "The URDF file does not exist: a FileNotFoundError (errno, strerror, filename) and a UrdfError.",
+        ),
+        FileKind::RobotFile => (
+            &ROBOT_FILE_NOT_FOUND,
+            "RobotFileNotFoundError",
+            py.get_type::<RobotFileError>(),
+            "The robot file does not exist: a FileNotFoundError (errno, strerror, filename) and a RobotFileError.",
+        ),
+    };
+    let class = cell.get_or_try_init(py, || {
+        let namespace = PyDict::new(py);
+        namespace.set_item("__module__", "kin")?;
+        namespace.set_item("__doc__", doc)?;
+        let bases = (py.get_type::<PyFileNotFoundError>(), base);
+        let made = py.get_type::<PyType>().call1((name, bases, namespace))?;
+        Ok::<_, PyErr>(made.cast_into::<PyType>()?.unbind())
+    })?;
+    Ok(class.bind(py))
+}
+
+/// A file `path` could not be read: the missing-file class of `kind` when it does not exist (with
+/// `errno`, `strerror` and `filename` set, as `open` raises), else the loader's error class.
+pub fn from_io(py: Python<'_>, kind: FileKind, path: &str, e: &std::io::Error) -> PyErr {
+    let text = e.to_string();
+    let strerror = text.split(" (os error").next().unwrap_or(&text).to_string();
+    if e.kind() == std::io::ErrorKind::NotFound {
+        match not_found_class(py, kind) {
+            Ok(class) => {
+                return PyErr::from_type(class.clone(), (e.raw_os_error().unwrap_or(2), strerror, path.to_string()));
+            }
+            Err(failed) => return failed,
+        }
+    }
+    match kind {
+        FileKind::Urdf => UrdfError::new_err(format!("{path}: {text}")),
+        FileKind::RobotFile => RobotFileError::new_err(format!("{path}: {text}")),
+    }
+}
 
 /// A [`KinError`] with `message`.
 pub fn kin_error(message: impl Into<String>) -> PyErr {

@@ -6,6 +6,10 @@ use kin::core::{Chain, DynChain, MAX_DOF, with_chain};
 use kin::ik::{DynIkError, DynIkSolver, DynSolution, SolverConfig, SolverKind, Target};
 use kin::nalgebra::{Isometry3, IsometryMatrix3, Point3, SVector, UnitQuaternion};
 use numpy::{PyArray1, PyArray2, PyArrayMethods};
+use std::any::Any;
+use std::sync::{Arc, OnceLock};
+
+use pyo3::exceptions::PyDeprecationWarning;
 use pyo3::prelude::*;
 use pyo3::types::PyTuple;
 use rayon::prelude::*;
@@ -18,8 +22,9 @@ use crate::robot::joint_values;
 #[pyclass(module = "kin", name = "IkResult", frozen)]
 #[derive(Debug)]
 pub struct IkResult {
-    q: Py<PyArray1<f64>>,
-    pose: Py<PyArray2<f64>>,
+    q: Vec<f64>,
+    /// The pose, row-major.
+    pose: [f64; 16],
     success: bool,
     position_error: f64,
     orientation_error: f64,
@@ -29,16 +34,17 @@ pub struct IkResult {
 
 #[pymethods]
 impl IkResult {
-    /// The joint configuration, shape `(dof,)`: the solution, or the best configuration found.
+    /// The joint configuration, shape `(dof,)`: the solution, or the best configuration found. A new
+    /// array on every access (the result itself cannot change).
     #[getter]
-    fn q(&self, py: Python<'_>) -> Py<PyArray1<f64>> {
-        self.q.clone_ref(py)
+    fn q<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, &self.q)
     }
 
-    /// The tool pose at `q`, shape `(4, 4)`.
+    /// The tool pose at `q`, shape `(4, 4)`; a new array on every access.
     #[getter]
-    fn pose(&self, py: Python<'_>) -> Py<PyArray2<f64>> {
-        self.pose.clone_ref(py)
+    fn pose<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        Ok(PyArray2::from_array(py, &view2(&self.pose, 4, 4)?))
     }
 
     /// Whether both errors are within their tolerances.
@@ -76,8 +82,8 @@ impl IkResult {
         self.success
     }
 
-    fn __repr__(&self, py: Python<'_>) -> String {
-        let q: Vec<String> = self.q.bind(py).to_vec().unwrap_or_default().iter().map(|x| format!("{x:.6}")).collect();
+    fn __repr__(&self) -> String {
+        let q: Vec<String> = self.q.iter().map(|x| format!("{x:.6}")).collect();
         format!(
             "IkResult(success={}, q=[{}], position_error={:.3e}, orientation_error={:.3e}, iterations={}, restarts={})",
             if self.success { "True" } else { "False" },
@@ -118,27 +124,55 @@ impl Outcome {
     }
 }
 
+/// A count argument (`restarts`, `max_iterations`, `threads`): an integer of at least `min`, else
+/// an `IkInputError` naming it (never numpy's or Python's `OverflowError`).
+pub fn count(name: &str, value: i128, min: usize) -> PyResult<usize> {
+    usize::try_from(value)
+        .ok()
+        .filter(|v| *v >= min)
+        .ok_or_else(|| ik_error(format!("{name}: expected an integer of at least {min}, got {value}")))
+}
+
+/// The random generator's seed from `random_seed` or the deprecated keyword `seed` (which warns:
+/// across kin, "seed" is the start configuration). Default 0.
+pub fn random_seed(py: Python<'_>, random_seed: Option<i128>, seed: Option<i128>) -> PyResult<u64> {
+    let value = match (random_seed, seed) {
+        (Some(_), Some(_)) => return Err(ik_error("random_seed and seed (its deprecated name) given both")),
+        (None, Some(old)) => {
+            PyErr::warn(
+                py,
+                &py.get_type::<PyDeprecationWarning>(),
+                c"the keyword `seed` is now `random_seed` (the random generator's seed); `seed` goes in the next release",
+                1,
+            )?;
+            old
+        }
+        (value, None) => value.unwrap_or(0),
+    };
+    u64::try_from(value)
+        .map_err(|_| ik_error(format!("random_seed: expected an integer from 0 to 2**64 - 1, got {value}")))
+}
+
 /// The solver configuration of the keyword arguments, checked.
 pub fn config(
     solver: &str,
-    restarts: usize,
+    restarts: i128,
     position_tolerance: f64,
     orientation_tolerance: f64,
-    max_iterations: usize,
-    seed: u64,
+    max_iterations: i128,
+    random_seed: u64,
 ) -> PyResult<SolverConfig> {
     let kind: SolverKind = solver.parse().map_err(|e: kin::ik::UnknownSolver| ik_error(e.to_string()))?;
+    let restarts = count("restarts", restarts, 0)?;
     for (name, value) in [("position_tolerance", position_tolerance), ("orientation_tolerance", orientation_tolerance)]
     {
         if !(value.is_finite() && value >= 0.0) {
             return Err(ik_error(format!("{name}: expected a finite, non-negative number, got {value}")));
         }
     }
-    if max_iterations == 0 {
-        return Err(ik_error("max_iterations: expected at least 1, got 0"));
-    }
+    let max_iterations = count("max_iterations", max_iterations, 1)?;
     let mut config = SolverConfig::new(kind, restarts);
-    config.seed = seed;
+    config.seed = random_seed;
     config.settings.position_tolerance = position_tolerance;
     config.settings.orientation_tolerance = orientation_tolerance;
     config.settings.max_iterations = max_iterations;
@@ -176,18 +210,18 @@ fn solve(
     }
 }
 
-fn result(py: Python<'_>, dof: usize, o: &Outcome) -> PyResult<IkResult> {
+fn result(dof: usize, o: &Outcome) -> IkResult {
     let mut pose = [0.0; 16];
     write_matrix(&o.pose, &mut pose);
-    Ok(IkResult {
-        q: PyArray1::from_slice(py, &o.q[..dof]).unbind(),
-        pose: PyArray2::from_array(py, &view2(&pose, 4, 4)?).unbind(),
+    IkResult {
+        q: o.q[..dof].to_vec(),
+        pose,
         success: o.success,
         position_error: o.position_error,
         orientation_error: o.orientation_error,
         iterations: o.iterations,
         restarts: o.restarts,
-    })
+    }
 }
 
 /// The target and the seed (`q0`, or the limit centres) of one call, checked.
@@ -219,7 +253,6 @@ fn inputs(
 
 /// `Robot.ik`.
 pub fn solve_one(
-    py: Python<'_>,
     robot: &kin::Robot,
     target: &Bound<'_, PyAny>,
     q0: Option<&Bound<'_, PyAny>>,
@@ -228,26 +261,46 @@ pub fn solve_one(
     let (target, seed) = inputs(robot, target, q0)?;
     let solver = config.build::<f64>();
     let outcome = solve(robot.chain(), solver.as_ref(), &target, &seed).map_err(ik_error)?;
-    result(py, robot.chain().dof(), &outcome)
+    Ok(result(robot.chain().dof(), &outcome))
 }
+
+/// A robot's closed-form model for `ik_all`, built once: an `Analytic<f64, N>` for its chain's `N`
+/// (type-erased: the chain's size is known at run time), or the reason there is none.
+pub type ClosedForm = Arc<OnceLock<Result<Arc<dyn Any + Send + Sync>, String>>>;
 
 /// `Robot.ik_all`: every closed-form solution, one row each, `(k, dof)`.
 pub fn solve_all<'py>(
     py: Python<'py>,
     robot: &kin::Robot,
+    model: &ClosedForm,
     target: &Bound<'py, PyAny>,
     q0: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray2<f64>>> {
     let (target, seed) = inputs(robot, target, q0)?;
     let chain = robot.chain();
-    let flat = with_chain!(chain, c => closed_form(c, &target, &seed)).map_err(ik_error)?;
+    let flat = with_chain!(chain, c => closed_form(c, model, &target, &seed)).map_err(ik_error)?;
     let dof = chain.dof();
     Ok(PyArray2::from_array(py, &view2(&flat, flat.len() / dof, dof)?))
 }
 
-/// kin-analytic's solutions for `target`, flattened row by row.
-fn closed_form<const N: usize>(chain: &Chain<f64, N>, target: &Target<f64>, seed: &[f64]) -> Result<Vec<f64>, String> {
-    let solver = Analytic::new(chain).map_err(|e| format!("no closed form for this robot: {e}"))?;
+/// kin-analytic's solutions for `target`, flattened row by row, with the model from `model` (built
+/// from `chain` on the first call).
+fn closed_form<const N: usize>(
+    chain: &Chain<f64, N>,
+    model: &ClosedForm,
+    target: &Target<f64>,
+    seed: &[f64],
+) -> Result<Vec<f64>, String> {
+    let built = model.get_or_init(|| {
+        Analytic::new(chain)
+            .map(|a| Arc::new(a) as Arc<dyn Any + Send + Sync>)
+            .map_err(|e| format!("no closed form for this robot: {e}"))
+    });
+    let solver = built
+        .as_ref()
+        .map_err(Clone::clone)?
+        .downcast_ref::<Analytic<f64, N>>()
+        .ok_or("the cached closed form is for another chain size")?;
     let seed = SVector::from_column_slice(seed);
     let all = match target {
         Target::Position(p) => solver.solve_position_all(p, &seed),
@@ -302,9 +355,6 @@ pub fn solve_batch<'py>(
     };
     let per_row = seed_values.len() > dof;
     let seed_of = |i: usize| if per_row { &seed_values[i * dof..(i + 1) * dof] } else { seed_values };
-    if threads == Some(0) {
-        return Err(ik_error("threads: expected at least 1 (or None for every core), got 0"));
-    }
     let solver = config.build::<f64>();
     let solver = solver.as_ref();
     let mut q = vec![0.0; m * dof];

@@ -22,6 +22,8 @@ fn _kin(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("UrdfError", py.get_type::<errors::UrdfError>())?;
     m.add("RobotFileError", py.get_type::<errors::RobotFileError>())?;
     m.add("IkInputError", py.get_type::<errors::IkInputError>())?;
+    m.add("UrdfNotFoundError", errors::not_found_class(py, errors::FileKind::Urdf)?)?;
+    m.add("RobotFileNotFoundError", errors::not_found_class(py, errors::FileKind::RobotFile)?)?;
     m.add("MAX_DOF", kin::core::MAX_DOF)?;
     m.add("__version__", env!("CARGO_PKG_VERSION"))?;
     m.add("ROBOT_NAMES", kin::robots::NAMES.iter().map(|s| s.to_string()).collect::<Vec<_>>())?;

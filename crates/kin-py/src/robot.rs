@@ -10,14 +10,30 @@ use pyo3::prelude::*;
 use pyo3::types::{PyString, PyTuple};
 
 use crate::convert::{Floats, first_non_finite, float_array, isometry_from_rows, view2, write_matrix, wrong_shape};
-use crate::errors::{self, from_core, from_file, from_load, from_urdf, kin_error};
+use crate::errors::{self, FileKind, from_core, from_file, from_load, from_urdf, kin_error};
 use crate::ik;
 
 /// Read-only chain data and kinematics; see the package docstring and `kin/__init__.pyi`.
 #[pyclass(module = "kin", name = "Robot", frozen, eq)]
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct Robot {
     pub(crate) inner: kin::Robot,
+    /// `ik_all`'s closed-form model (`kin::analytic::Analytic<f64, N>` for the chain's `N`, or why
+    /// there is none), built by the first `ik_all` call and kept: family detection costs far more
+    /// than a solve. Derived from `inner` alone, so it takes no part in equality.
+    pub(crate) closed_form: ik::ClosedForm,
+}
+
+impl From<kin::Robot> for Robot {
+    fn from(inner: kin::Robot) -> Self {
+        Robot { inner, closed_form: ik::ClosedForm::default() }
+    }
+}
+
+impl PartialEq for Robot {
+    fn eq(&self, other: &Self) -> bool {
+        self.inner == other.inner
+    }
 }
 
 /// Joint values checked against the chain: `(values, m)` with `m = None` for one configuration of
@@ -117,7 +133,7 @@ impl Robot {
     /// A built-in robot by name: "excavator", "panda", "ur5", "puma560" or "stanford".
     #[staticmethod]
     fn builtin(name: &str) -> PyResult<Robot> {
-        kin::Robot::builtin(name).map(|inner| Robot { inner }).map_err(from_load)
+        kin::Robot::builtin(name).map(Robot::from).map_err(from_load)
     }
 
     /// The robot of a URDF file, converted exactly to modified DH, from link `base` to link `tip`.
@@ -126,25 +142,24 @@ impl Robot {
     /// `UrdfError` naming the file.
     #[staticmethod]
     #[pyo3(signature = (path, base = None, tip = None))]
-    fn from_urdf(path: PathBuf, base: Option<&str>, tip: Option<&str>) -> PyResult<Robot> {
+    fn from_urdf(py: Python<'_>, path: PathBuf, base: Option<&str>, tip: Option<&str>) -> PyResult<Robot> {
         let name = path.display().to_string();
-        let xml = std::fs::read_to_string(&path).map_err(|e| errors::UrdfError::new_err(format!("{name}: {e}")))?;
-        kin::Robot::from_urdf_str(&xml, base, tip).map(|inner| Robot { inner }).map_err(|e| from_urdf(&name, e))
+        let xml = std::fs::read_to_string(&path).map_err(|e| errors::from_io(py, FileKind::Urdf, &name, &e))?;
+        kin::Robot::from_urdf_str(&xml, base, tip).map(Robot::from).map_err(|e| from_urdf(&name, e))
     }
 
     /// The robot of a URDF document given as a string.
     #[staticmethod]
     #[pyo3(signature = (xml, base = None, tip = None))]
     fn from_urdf_string(xml: &str, base: Option<&str>, tip: Option<&str>) -> PyResult<Robot> {
-        kin::Robot::from_urdf_str(xml, base, tip).map(|inner| Robot { inner }).map_err(|e| from_urdf("<string>", e))
+        kin::Robot::from_urdf_str(xml, base, tip).map(Robot::from).map_err(|e| from_urdf("<string>", e))
     }
 
     /// The robot of a robot file: JSON for a `.json` name, TOML otherwise.
     #[staticmethod]
-    fn from_file(path: PathBuf) -> PyResult<Robot> {
+    fn from_file(py: Python<'_>, path: PathBuf) -> PyResult<Robot> {
         let name = path.display().to_string();
-        let text =
-            std::fs::read_to_string(&path).map_err(|e| errors::RobotFileError::new_err(format!("{name}: {e}")))?;
+        let text = std::fs::read_to_string(&path).map_err(|e| errors::from_io(py, FileKind::RobotFile, &name, &e))?;
         let json = path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
         robot_file(&name, &text, json)
     }
@@ -217,7 +232,7 @@ impl Robot {
             chain = chain.try_with_tool(transform_arg(tool, "tool")?).map_err(from_core)?;
         }
         let names = joint_names.unwrap_or_else(|| (1..=n).map(|i| format!("joint{i}")).collect());
-        kin::Robot::new(name, names, chain).map(|inner| Robot { inner }).map_err(from_core)
+        kin::Robot::new(name, names, chain).map(Robot::from).map_err(from_core)
     }
 
     /// The robot's name.
@@ -397,12 +412,12 @@ impl Robot {
     /// `q0`: the first attempt's start, shape `(dof,)` (default: `limit_centres()`). `solver`:
     /// `"dls"`, `"pinv"` or `"transpose"`. `restarts`: further attempts, the first from the middle of
     /// the joint ranges (unless `q0` is there), the others from random configurations within the
-    /// limits, drawn from a generator started at `seed` (so a call is deterministic).
-    /// `max_iterations` is per attempt. Returns an `IkResult` (`q`, `success`, `position_error`,
-    /// `orientation_error`, `iterations`, `restarts`, `pose`); not converging is
-    /// `success == False`, never an exception. Raises `IkInputError` for bad input.
+    /// limits, drawn from a generator started at `random_seed` (so a call is deterministic; `seed`
+    /// is its old, deprecated name). `max_iterations` is per attempt. Returns an `IkResult` (`q`,
+    /// `success`, `position_error`, `orientation_error`, `iterations`, `restarts`, `pose`); not
+    /// converging is `success == False`, never an exception. Raises `IkInputError` for bad input.
     #[pyo3(signature = (target, q0 = None, solver = "dls", restarts = 100, position_tolerance = 1e-6,
-        orientation_tolerance = 1e-6, max_iterations = 100, seed = 0))]
+        orientation_tolerance = 1e-6, max_iterations = 100, random_seed = None, *, seed = None))]
     #[allow(clippy::too_many_arguments)]
     fn ik(
         &self,
@@ -410,14 +425,17 @@ impl Robot {
         target: &Bound<'_, PyAny>,
         q0: Option<&Bound<'_, PyAny>>,
         solver: &str,
-        restarts: usize,
+        restarts: i128,
         position_tolerance: f64,
         orientation_tolerance: f64,
-        max_iterations: usize,
-        seed: u64,
+        max_iterations: i128,
+        random_seed: Option<i128>,
+        seed: Option<i128>,
     ) -> PyResult<ik::IkResult> {
-        let config = ik::config(solver, restarts, position_tolerance, orientation_tolerance, max_iterations, seed)?;
-        ik::solve_one(py, &self.inner, target, q0, &config)
+        let random_seed = ik::random_seed(py, random_seed, seed)?;
+        let config =
+            ik::config(solver, restarts, position_tolerance, orientation_tolerance, max_iterations, random_seed)?;
+        ik::solve_one(&self.inner, target, q0, &config)
     }
 
     /// Inverse kinematics for many targets: `(m, 4, 4)` poses or `(m, 3)` positions.
@@ -427,7 +445,7 @@ impl Robot {
     /// Releases the GIL and runs on a pool of `threads` threads for this call only (`None`: one per
     /// core, `1`: serially); the results do not depend on `threads`. Other arguments as `ik`.
     #[pyo3(signature = (targets, q0 = None, solver = "dls", restarts = 100, position_tolerance = 1e-6,
-        orientation_tolerance = 1e-6, max_iterations = 100, seed = 0, threads = None))]
+        orientation_tolerance = 1e-6, max_iterations = 100, random_seed = None, threads = None, *, seed = None))]
     #[allow(clippy::too_many_arguments)]
     fn ik_batch<'py>(
         &self,
@@ -435,14 +453,18 @@ impl Robot {
         targets: &Bound<'py, PyAny>,
         q0: Option<&Bound<'py, PyAny>>,
         solver: &str,
-        restarts: usize,
+        restarts: i128,
         position_tolerance: f64,
         orientation_tolerance: f64,
-        max_iterations: usize,
-        seed: u64,
-        threads: Option<usize>,
+        max_iterations: i128,
+        random_seed: Option<i128>,
+        threads: Option<i128>,
+        seed: Option<i128>,
     ) -> PyResult<Bound<'py, PyTuple>> {
-        let config = ik::config(solver, restarts, position_tolerance, orientation_tolerance, max_iterations, seed)?;
+        let random_seed = ik::random_seed(py, random_seed, seed)?;
+        let config =
+            ik::config(solver, restarts, position_tolerance, orientation_tolerance, max_iterations, random_seed)?;
+        let threads = threads.map(|t| ik::count("threads", t, 1)).transpose()?;
         ik::solve_batch(py, &self.inner, targets, q0, &config, threads)
     }
 
@@ -452,7 +474,8 @@ impl Robot {
     /// `q0` gives the values of the joints the closed form keeps fixed (a 7-joint arm's locked joint;
     /// default: `limit_centres()`), and each revolute joint is moved by whole turns to its equivalent
     /// nearest `q0`. An unreachable target gives `k == 0`. Raises `IkInputError` for bad input and for a
-    /// robot without a closed form.
+    /// robot without a closed form. The closed-form model is built by the first call and kept in the
+    /// robot.
     #[pyo3(signature = (target, q0 = None))]
     fn ik_all<'py>(
         &self,
@@ -460,7 +483,7 @@ impl Robot {
         target: &Bound<'py, PyAny>,
         q0: Option<&Bound<'py, PyAny>>,
     ) -> PyResult<Bound<'py, PyArray2<f64>>> {
-        ik::solve_all(py, &self.inner, target, q0)
+        ik::solve_all(py, &self.inner, &self.closed_form, target, q0)
     }
 
     /// The robot as a URDF document.
@@ -495,5 +518,5 @@ impl Robot {
 fn robot_file(name: &str, text: &str, json: bool) -> PyResult<Robot> {
     let file =
         if json { RobotFile::from_json(text) } else { RobotFile::from_toml(text) }.map_err(|e| from_file(name, e))?;
-    kin::Robot::from_robot_file(&file).map(|inner| Robot { inner }).map_err(|e| from_file(name, e))
+    kin::Robot::from_robot_file(&file).map(Robot::from).map_err(|e| from_file(name, e))
 }
