@@ -21,6 +21,7 @@
 
 use std::fmt::Write as _;
 
+use kin_collision::{BodyFrame, RobotGeometry};
 use kin_core::{JointKind, Limits};
 use nalgebra::{Isometry3, Matrix4};
 use serde_json::{Value, json};
@@ -86,6 +87,16 @@ pub enum ViewError {
         what: String,
         /// The joint's index, from 0.
         index: usize,
+    },
+    /// Collision geometry names a link frame the chain does not have.
+    #[error("geometry: body `{body}` moves with frame {frame}, but the chain has {dof} joints")]
+    Geometry {
+        /// The body's name.
+        body: String,
+        /// Its frame's index (0 = the base).
+        frame: usize,
+        /// The chain's number of joints.
+        dof: usize,
     },
     /// A trajectory file is malformed.
     #[error("trajectory, line {line}: {message}")]
@@ -239,6 +250,9 @@ pub struct View<'a> {
     message: Option<String>,
     motion: Option<Motion>,
     three: ThreeJs,
+    /// Per link frame (0 = the base), its meshes: triangles' corners as little-endian f32 x, y, z in
+    /// that frame, base64.
+    meshes: Vec<Vec<String>>,
 }
 
 impl<'a> View<'a> {
@@ -251,6 +265,7 @@ impl<'a> View<'a> {
             message: None,
             motion: None,
             three: ThreeJs::Cdn,
+            meshes: vec![Vec::new(); robot.chain().dof() + 1],
         }
     }
 
@@ -310,6 +325,37 @@ impl<'a> View<'a> {
         Ok(self)
     }
 
+    /// Draws each body's collision geometry (meshes and primitives, as
+    /// [`BodyGeometry::surface_triangles`](kin_collision::BodyGeometry::surface_triangles) gives them)
+    /// instead of the DH sketch of its link frame; bodies without pieces keep the sketch.
+    ///
+    /// # Errors
+    /// [`ViewError::Geometry`] if a body moves with a frame the chain does not have.
+    pub fn with_geometry(mut self, geometry: &RobotGeometry) -> Result<Self, ViewError> {
+        let dof = self.robot.chain().dof();
+        for body in &geometry.bodies {
+            let frame = match body.frame {
+                BodyFrame::Base => 0,
+                BodyFrame::Link(k) => k + 1,
+            };
+            if frame > dof {
+                return Err(ViewError::Geometry { body: body.name.clone(), frame, dof });
+            }
+            let triangles = body.surface_triangles();
+            if triangles.is_empty() {
+                continue;
+            }
+            let mut bytes = Vec::with_capacity(triangles.len() * 36);
+            for p in triangles.iter().flatten() {
+                for x in [p.x, p.y, p.z] {
+                    bytes.extend_from_slice(&(x as f32).to_le_bytes());
+                }
+            }
+            self.meshes[frame].push(base64(&bytes));
+        }
+        Ok(self)
+    }
+
     /// Where three.js is loaded from.
     pub fn with_three(mut self, three: ThreeJs) -> Self {
         self.three = three;
@@ -363,7 +409,12 @@ impl<'a> View<'a> {
                 })
             })
             .collect();
-        let links: Vec<Value> = (0..=chain.dof()).map(|i| json!({ "meshes": [], "sketch": self.sketch(i) })).collect();
+        let links: Vec<Value> = (0..=chain.dof())
+            .map(|i| {
+                let meshes: Vec<Value> = self.meshes[i].iter().map(|m| json!({ "triangles": m })).collect();
+                json!({ "meshes": meshes, "sketch": self.sketch(i) })
+            })
+            .collect();
         let ghosts: Vec<Value> =
             self.ghosts.iter().enumerate().map(|(k, q)| json!({ "label": (k + 1).to_string(), "q": q })).collect();
         let trajectory = match &self.motion {
@@ -411,6 +462,24 @@ impl<'a> View<'a> {
 fn row_major(iso: &Isometry3<f64>) -> Vec<f64> {
     let m: Matrix4<f64> = iso.to_homogeneous();
     (0..16).map(|k| m[(k / 4, k % 4)]).collect()
+}
+
+/// Standard base64 (RFC 4648, with padding).
+fn base64(bytes: &[u8]) -> String {
+    const ALPHABET: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut out = String::with_capacity(bytes.len().div_ceil(3) * 4);
+    for chunk in bytes.chunks(3) {
+        let b = [chunk[0], chunk.get(1).copied().unwrap_or(0), chunk.get(2).copied().unwrap_or(0)];
+        let n = (u32::from(b[0]) << 16) | (u32::from(b[1]) << 8) | u32::from(b[2]);
+        for k in 0..4 {
+            if k <= chunk.len() {
+                out.push(char::from(ALPHABET[(n >> (18 - 6 * k) & 63) as usize]));
+            } else {
+                out.push('=');
+            }
+        }
+    }
+    out
 }
 
 fn escape_html(text: &str) -> String {
@@ -479,6 +548,36 @@ mod tests {
         assert_eq!(html.matches("</script>").count(), PAGE.matches("</script>").count());
         assert_eq!(data_block(&html)["name"], "</script>__DATA__");
         assert!(html.contains("<title>&lt;/script&gt;__DATA__ · kin view</title>"));
+    }
+
+    #[test]
+    fn base64_is_rfc_4648() {
+        for (input, expected) in [("", ""), ("f", "Zg=="), ("fo", "Zm8="), ("foo", "Zm9v"), ("foobar", "Zm9vYmFy")] {
+            assert_eq!(base64(input.as_bytes()), expected);
+        }
+        assert_eq!(base64(&[0xff, 0xfe, 0x00, 0x01]), "//4AAQ==");
+    }
+
+    #[test]
+    fn collision_geometry_goes_to_the_frames_it_moves_with() {
+        let dir = concat!(env!("CARGO_MANIFEST_DIR"), "/crates/kin-collision/tests/data");
+        let urdf = format!("{dir}/example-robot-data/robots/ur_description/urdf/ur5_robot.urdf");
+        let robot = Robot::load(&urdf, Some("base_link"), Some("tool0")).unwrap();
+        let geometry =
+            RobotGeometry::from_urdf_file(&urdf, "base_link", "tool0", &[std::path::PathBuf::from(dir)]).unwrap();
+        let data = data_block(&View::new(&robot).with_geometry(&geometry).unwrap().to_html());
+        let links = data["links"].as_array().unwrap();
+        assert_eq!(links.len(), 7);
+        let meshes: Vec<usize> = links.iter().map(|l| l["meshes"].as_array().unwrap().len()).collect();
+        // Every body of the UR5 has a mesh (the base and the six moving bodies).
+        assert!(meshes.iter().all(|&n| n >= 1), "{meshes:?}");
+        let expected: usize = geometry.bodies.iter().map(|b| b.surface_triangles().len()).sum();
+        let encoded: usize = links
+            .iter()
+            .flat_map(|l| l["meshes"].as_array().unwrap().iter())
+            .map(|m| m["triangles"].as_str().unwrap().len() / 4 * 3 / 36)
+            .sum();
+        assert_eq!(encoded, expected);
     }
 
     #[test]

@@ -99,10 +99,30 @@ def test_the_pages_forward_kinematics_is_kins(browser, name):
     tools = browser.execute_script("return arguments[0].map((q) => window.kin.toolPose(q))", qs[:10].tolist())
     assert np.abs(np.asarray(tools) - robot.fk(qs[:10])).max() < 1e-9
     counts = browser.execute_script("return window.kin.counts()")
-    assert counts == {"links": robot.dof + 1, "spheres": 0, "sceneObjects": 0, "ghosts": 0}
+    assert counts == {"links": robot.dof + 1, "spheres": 0, "sceneObjects": 0, "ghosts": 0, "meshes": 0}
     assert drawn_fraction(browser) > 0.01
-    if name == "panda":
-        screenshot(browser, "view-panda.png")
+
+
+def test_a_urdf_robot_is_drawn_with_its_collision_meshes(browser):
+    data = Path(__file__).resolve().parents[2] / "crates/kin-collision/tests/data"
+    urdf = data / "example-robot-data/robots/panda_description/urdf/panda.urdf"
+    page = DIR / "panda-meshes.html"
+    kin_view(str(urdf), "--base", "panda_link0", "--tip", "panda_hand", "--package-dir", str(data),
+             "--three-dir", THREE, "-o", str(page))
+    assert page.stat().st_size <= 2_000_000  # the issue's bound for the Panda with its meshes
+    open_page(browser, page)
+    robot = kin.Robot.from_urdf(str(urdf), "panda_link0", "panda_hand")
+    qs = random_configurations(robot, 100, np.random.default_rng(11))
+    frames = browser.execute_script("return arguments[0].map((q) => window.kin.linkFrames(q))", qs.tolist())
+    assert np.abs(np.asarray(frames) - robot.link_frames(qs)).max() < 1e-9
+    counts = browser.execute_script("return window.kin.counts()")
+    assert counts["links"] == 8 and counts["meshes"] == 8  # the base and seven bodies, the hand on link 7's
+    assert drawn_fraction(browser) > 0.01
+    screenshot(browser, "view-panda.png")
+    # Without the package folder the meshes cannot be found: a warning, and the DH drawing.
+    out = subprocess.run([BIN, "view", str(urdf), "--base", "panda_link0", "--tip", "panda_hand", "--three-dir",
+                          THREE, "-o", str(DIR / "panda-dh.html")], capture_output=True, text=True)
+    assert out.returncode == 0 and "warning:" in out.stderr and "package" in out.stderr
 
 
 def test_every_ur5_solution_is_a_ghost(browser):

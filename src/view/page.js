@@ -431,8 +431,11 @@ window.kin = {
   linkFrames: (q) => frames(q).map(nest),
   /** The tool pose at q, a row-major 4x4 nested array. */
   toolPose: (q) => nest(toolMatrix(q)),
-  /** How many objects of each kind the page draws. */
-  counts: () => ({ links: arm.length, spheres: sphereObjects.length, sceneObjects: sceneObjects.length, ghosts: ghosts.length }),
+  /** How many objects of each kind the page draws (meshes: link meshes, one per body with geometry). */
+  counts: () => ({
+    links: arm.length, spheres: sphereObjects.length, sceneObjects: sceneObjects.length, ghosts: ghosts.length,
+    meshes: data.links.reduce((n, l) => n + l.meshes.length, 0),
+  }),
   /** The configuration shown. */
   q: () => state.q.slice(),
   /** Shows configuration q. */

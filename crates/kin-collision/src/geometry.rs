@@ -78,6 +78,15 @@ pub struct BodyGeometry {
     pub pieces: Vec<Piece>,
 }
 
+impl BodyGeometry {
+    /// The body's surface as triangles in its frame ([`BodyGeometry::frame`]), metres: meshes as given,
+    /// boxes exactly, cylinders and spheres by the polyhedra circumscribed about them that the sphere fit
+    /// covers. For drawing and inspection.
+    pub fn surface_triangles(&self) -> Vec<[Point3<f64>; 3]> {
+        crate::fit::covering_triangles(self).0.into_iter().map(|t| t.map(Point3::from)).collect()
+    }
+}
+
 /// Where mesh files are looked for.
 ///
 /// A relative `filename` is taken relative to `urdf_dir`; `package://NAME/rest` is `DIR/NAME/rest` for

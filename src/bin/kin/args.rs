@@ -157,6 +157,11 @@ pub struct ViewArgs {
     /// writes, or none).
     #[arg(long, value_name = "FILE.csv")]
     pub trajectory: Option<String>,
+    /// A folder holding ROS packages (each as a sub-folder named for it), where a URDF's
+    /// `package://NAME/...` meshes are looked for (repeatable). A URDF robot is drawn with its
+    /// collision meshes; where they cannot be read, from its DH table, with a warning.
+    #[arg(long, value_name = "DIR")]
+    pub package_dir: Vec<String>,
     /// The folder of npm's `three` package (relative to the HTML file, or absolute) instead of the
     /// CDN, for offline use.
     #[arg(long, value_name = "DIR")]

@@ -341,6 +341,21 @@ fn convert(args: &RobotArgs, to: Format, output: Option<&str>) -> Result<(), Fai
     Ok(())
 }
 
+fn is_urdf(spec: &str) -> bool {
+    let extension = std::path::Path::new(spec).extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    matches!(extension.as_deref(), Some("urdf" | "xml"))
+}
+
+/// The collision geometry of `kin view`'s URDF robot, on the same path as its chain.
+fn collision_geometry(args: &ViewArgs) -> Result<kin::collision::RobotGeometry, String> {
+    let xml = std::fs::read_to_string(&args.robot).map_err(|e| format!("{}: {e}", args.robot))?;
+    let urdf = kin::urdf::Urdf::parse(&xml).map_err(|e| e.to_string())?;
+    let path = urdf.path_or_serial(args.base.as_deref(), args.tip.as_deref()).map_err(|e| e.to_string())?;
+    let dirs: Vec<std::path::PathBuf> = args.package_dir.iter().map(std::path::PathBuf::from).collect();
+    kin::collision::RobotGeometry::from_urdf_file(&args.robot, path.base_link(), path.tip_link(), &dirs)
+        .map_err(|e| e.to_string())
+}
+
 /// `kin view`: the page, with the solutions for `--position` as ghosts. A pose with no solution still
 /// gets its page (which says so), with exit status 1.
 fn view(args: &ViewArgs) -> Result<(), Failure> {
@@ -357,6 +372,12 @@ fn view(args: &ViewArgs) -> Result<(), Failure> {
     }
     if let Some(dir) = &args.three_dir {
         page = page.with_three(kin::view::ThreeJs::Dir(dir.clone()));
+    }
+    if is_urdf(&args.robot) {
+        match collision_geometry(args) {
+            Ok(geometry) => page = page.with_geometry(&geometry)?,
+            Err(e) => eprintln!("warning: {e}; the links are drawn from the DH table"),
+        }
     }
     let mut found = true;
     if let Some(position) = &args.position {
