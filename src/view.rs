@@ -16,7 +16,7 @@
 //! let ur5 = kin::Robot::load("ur5", None, None)?;
 //! let html = kin::view::View::new(&ur5).with_q(&[0.1, -1.2, 1.0, -0.5, 1.5, 0.0])?.to_html();
 //! assert!(html.starts_with("<!DOCTYPE html>") && html.contains("three@"));
-//! # Ok::<(), kin::view::ViewError>(())
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 use std::fmt::Write as _;
