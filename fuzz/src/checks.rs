@@ -408,6 +408,16 @@ pub fn solve<const N: usize>(
                     assert!(distance > reach, "unreachable at {distance} within reach {reach}");
                     Expected::Unreachable
                 }
+                IkError::OutOfRange { .. } => {
+                    // The squared tolerance overflowed (a target past about 1e150 m, huge weights or a
+                    // huge tolerance): refused before iterating, where the model would iterate or
+                    // find the target beyond the reach.
+                    assert!(
+                        matches!(expect, Expected::Iterates | Expected::Unreachable),
+                        "out of range where {expect:?} was expected"
+                    );
+                    expect
+                }
                 other => panic!("unexpected error {other:?}"),
             };
             assert_eq!(got, expect, "refused with {e}");
