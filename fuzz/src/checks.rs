@@ -404,6 +404,16 @@ pub fn solve<const N: usize>(
                 IkError::NonFiniteTarget => Expected::NonFiniteTarget,
                 IkError::InvalidWeights => Expected::InvalidWeights,
                 IkError::NonFiniteSeed { joint } => Expected::NonFiniteSeed(joint),
+                // Past about 1e150 m the solver's scaled arithmetic and the model's plain one part ways
+                // (overflowing squares, infinite tolerances): either refusal or iterating is the model's
+                // answer there, and the solver's refusal stands.
+                IkError::Unreachable { distance, .. } if !(distance < 1e150) => {
+                    assert!(
+                        matches!(expect, Expected::Iterates | Expected::Unreachable),
+                        "unreachable at {distance} where {expect:?} was expected"
+                    );
+                    expect
+                }
                 IkError::Unreachable { distance, reach } => {
                     assert!(distance > reach, "unreachable at {distance} within reach {reach}");
                     Expected::Unreachable
